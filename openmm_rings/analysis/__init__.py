@@ -1,0 +1,1 @@
+"""Structure and mechanics analysis of ring assemblies (SPEC sections 5-7)."""

@@ -1,0 +1,45 @@
+"""Exceptions raised by openmm-rings."""
+
+
+class ParameterError(ValueError):
+    """A user-supplied parameter is outside its allowed range.
+
+    Parameters
+    ----------
+    field : str
+        Name of the offending parameter, as the user spelled it (``"n_rings"``,
+        ``"step.alpha"``).
+    message : str
+        What is wrong and what is allowed.
+    """
+
+    def __init__(self, field, message):
+        self.field = field
+        super().__init__(f"{field}: {message}")
+
+
+class BondBrokenError(RuntimeError):
+    """A FENE bond reached its maximum extension R_F, where the potential diverges.
+
+    Parameters
+    ----------
+    bonds : ndarray, shape (M, 2)
+        Monomer indices of the broken bonds.
+    lengths : ndarray, shape (M,)
+        Their lengths (reduced units).
+    r_max : float
+        The maximum extension R_F.
+    """
+
+    def __init__(self, bonds, lengths, r_max):
+        self.bonds = bonds
+        self.lengths = lengths
+        shown = ", ".join(
+            f"{i}-{j} (r = {r:.4f})" for (i, j), r in list(zip(bonds.tolist(), lengths))[:5]
+        )
+        more = f" and {len(bonds) - 5} more" if len(bonds) > 5 else ""
+        super().__init__(
+            f"{len(bonds)} FENE bond(s) at or beyond R_F = {r_max}: {shown}{more}. "
+            "The configuration is unphysical (overlapping or overstretched rings); "
+            "use a smaller compression step or a lower starting density."
+        )

@@ -1,0 +1,157 @@
+"""Ring geometry and overlap-free placement of rings in a periodic square box."""
+
+import numpy as np
+from scipy.optimize import minimize
+from scipy.spatial import cKDTree
+
+from openmm_rings.errors import ParameterError
+
+
+def circumradius(n_monomers, bond_length):
+    """Circumradius of a regular polygon, ``b / (2 sin(pi / n))``.
+
+    Parameters
+    ----------
+    n_monomers : int or ndarray of int
+        Number of vertices n.
+    bond_length : float
+        Side b (reduced units).
+    """
+    return bond_length / (2.0 * np.sin(np.pi / np.asarray(n_monomers)))
+
+
+def regular_polygon(n_monomers, bond_length, center=(0.0, 0.0), angle=0.0):
+    """Vertices of a regular polygon, counter-clockwise.
+
+    Parameters
+    ----------
+    n_monomers : int
+        Number of vertices.
+    bond_length : float
+        Side length (reduced units).
+    center : array-like, shape (2,)
+        Centre of the polygon.
+    angle : float
+        Polar angle of the first vertex (radians).
+
+    Returns
+    -------
+    ndarray, shape (n_monomers, 2)
+    """
+    t = angle + 2.0 * np.pi * np.arange(n_monomers) / n_monomers
+    r = circumradius(n_monomers, bond_length)
+    return np.asarray(center, dtype=float) + r * np.column_stack([np.cos(t), np.sin(t)])
+
+
+def wrap(positions, box_length):
+    """Wrap coordinates into [0, L) (every column; z = 0 is left at 0).
+
+    Parameters
+    ----------
+    positions : ndarray, shape (N, d)
+    box_length : float
+
+    Returns
+    -------
+    ndarray, shape (N, d)
+    """
+    wrapped = positions - box_length * np.floor(positions / box_length)
+    return np.where(wrapped >= box_length, wrapped - box_length, wrapped)
+
+
+def minimum_image(vectors, box_length):
+    """Minimum-image convention for separation vectors in a periodic square box."""
+    return vectors - box_length * np.round(vectors / box_length)
+
+
+def place_disks(radii, box_length, rng, gap=0.0):
+    """Centres of non-overlapping disks in a periodic square box.
+
+    Disks start on a square lattice (random assignment of disks to sites). If the
+    lattice spacing is too small for the largest disk, overlaps are removed by
+    minimising a harmonic overlap energy, which has zero-energy solutions at any
+    packing fraction well below random close packing.
+
+    Parameters
+    ----------
+    radii : ndarray, shape (n,)
+        Disk radii (reduced units).
+    box_length : float
+        Box side L.
+    rng : numpy.random.Generator
+        Seeded generator (site assignment).
+    gap : float
+        Extra clearance between disk surfaces.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        Disk centres in [0, L).
+
+    Raises
+    ------
+    ParameterError
+        ``density``, if the disks cannot be placed without overlap.
+    """
+    radii = np.asarray(radii, dtype=float)
+    n = len(radii)
+    n_side = int(np.ceil(np.sqrt(n)))
+    spacing = box_length / n_side
+    grid = (np.arange(n_side) + 0.5) * spacing
+    sites = np.stack(np.meshgrid(grid, grid, indexing="ij"), axis=-1).reshape(-1, 2)
+    centers = sites[rng.permutation(len(sites))[:n]]
+    if spacing >= 2.0 * radii.max() + gap:
+        return centers
+    contact = 2.0 * radii.max() + gap
+    if contact >= box_length / 2:
+        raise ParameterError("density", "too high: the box is smaller than two rings across")
+    margin = 1e-6 * contact
+    flat = _relax_overlaps(centers.ravel(), radii + 0.5 * (gap + margin), box_length)
+    centers = np.mod(flat.reshape(n, 2), box_length)
+    if _worst_overlap(centers, radii + 0.5 * gap, box_length) > 0.0:
+        phi = np.pi * np.sum(radii**2) / box_length**2
+        raise ParameterError(
+            "density",
+            f"too high to place the rings without overlap (disk packing fraction {phi:.3f});"
+            " lower the starting density or packing fraction",
+        )
+    return centers
+
+
+def _pairs_within(centers, box_length, distance):
+    tree = cKDTree(np.mod(centers, box_length), boxsize=box_length)
+    return tree.query_pairs(distance, output_type="ndarray")
+
+
+def _overlaps(centers, radii, box_length):
+    pairs = _pairs_within(centers, box_length, 2.0 * radii.max())
+    i, j = pairs[:, 0], pairs[:, 1]
+    d = minimum_image(centers[i] - centers[j], box_length)
+    r = np.linalg.norm(d, axis=1)
+    overlap = radii[i] + radii[j] - r
+    keep = overlap > 0
+    return i[keep], j[keep], d[keep], r[keep], overlap[keep]
+
+
+def _worst_overlap(centers, radii, box_length):
+    overlap = _overlaps(centers, radii, box_length)[4]
+    return overlap.max() if len(overlap) else 0.0
+
+
+def _relax_overlaps(flat, radii, box_length):
+    def energy(x):
+        centers = x.reshape(-1, 2)
+        i, j, d, r, overlap = _overlaps(centers, radii, box_length)
+        push = (overlap / r)[:, None] * d
+        grad = np.zeros_like(centers)
+        np.add.at(grad, i, -push)
+        np.add.at(grad, j, push)
+        return 0.5 * np.sum(overlap**2), grad.ravel()
+
+    for _ in range(20):
+        result = minimize(energy, flat, jac=True, method="L-BFGS-B",
+                          options={"maxiter": 20000, "gtol": 0.0, "ftol": 0.0})
+        flat = result.x
+        if result.fun == 0.0:
+            break
+    return flat

@@ -1,0 +1,167 @@
+"""OpenMM platforms, contexts and reading a state back in reduced units.
+
+Platform choice follows FINDINGS.md: the CPU platform evaluates WCA forces in single
+precision and can neither reach nor verify |F| < 1e-7, so automatic choice takes the
+fastest *double-precision* platform present: CUDA, then OpenCL (``Precision=double``),
+then Reference. CPU is used only when asked for by name.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import openmm
+
+from openmm_rings.errors import BondBrokenError
+from openmm_rings.geometry import minimum_image
+from openmm_rings.system import FORCE_GROUPS
+
+DOUBLE_PRECISION_ORDER = ("CUDA", "OpenCL", "Reference")
+_PRECISION_PROPERTY = {"CUDA": "Precision", "OpenCL": "Precision"}
+
+
+def available_platforms():
+    """Names of the OpenMM platforms this installation can load."""
+    return [openmm.Platform.getPlatform(i).getName() for i in range(openmm.Platform.getNumPlatforms())]
+
+
+def select_platform(name=None):
+    """An OpenMM platform and its properties, double precision wherever it has a choice.
+
+    Parameters
+    ----------
+    name : str, optional
+        ``"CUDA"``, ``"OpenCL"``, ``"Reference"`` or ``"CPU"``. ``None`` takes the
+        first of CUDA, OpenCL, Reference that is present.
+
+    Returns
+    -------
+    platform : openmm.Platform
+    properties : dict
+        Platform properties to pass to ``openmm.Context`` (``{"Precision": "double"}``
+        on CUDA and OpenCL).
+
+    Raises
+    ------
+    ValueError
+        If the named platform is not available.
+    """
+    present = available_platforms()
+    if name is None:
+        name = next(p for p in DOUBLE_PRECISION_ORDER if p in present)
+    if name not in present:
+        raise ValueError(f"platform {name!r} is not available; present: {', '.join(present)}")
+    properties = {_PRECISION_PROPERTY[name]: "double"} if name in _PRECISION_PROPERTY else {}
+    return openmm.Platform.getPlatformByName(name), properties
+
+
+def create_context(system, integrator=None, platform=None):
+    """An ``openmm.Context`` on the chosen platform.
+
+    Parameters
+    ----------
+    system : openmm.System
+    integrator : openmm.Integrator, optional
+        Defaults to a ``VerletIntegrator`` (only forces and energies are used).
+    platform : str, optional
+        Platform name, see :func:`select_platform`.
+    """
+    chosen, properties = select_platform(platform)
+    integrator = integrator if integrator is not None else openmm.VerletIntegrator(0.001)
+    return openmm.Context(system, integrator, chosen, properties)
+
+
+def set_configuration(context, positions, box_length):
+    """Load positions and box into a context.
+
+    Parameters
+    ----------
+    context : openmm.Context
+    positions : ndarray, shape (N, 3)
+        Coordinates with z = 0 (reduced units).
+    box_length : float
+        Side L; the z side is kept as the System built it.
+    """
+    c = context.getSystem().getDefaultPeriodicBoxVectors()[2]
+    context.setPeriodicBoxVectors(openmm.Vec3(box_length, 0, 0), openmm.Vec3(0, box_length, 0), c)
+    context.setPositions(np.ascontiguousarray(positions, dtype=float))
+
+
+@dataclass(frozen=True, eq=False)
+class PlatformEvaluation:
+    """Energies and forces read back from an OpenMM context (reduced units).
+
+    Attributes
+    ----------
+    energy, energy_wca, energy_fene, energy_bend : float
+        Potential energy and its terms.
+    forces : ndarray, shape (N, 3)
+    """
+
+    energy: float
+    energy_wca: float
+    energy_fene: float
+    energy_bend: float
+    forces: np.ndarray
+
+    @property
+    def fnorm(self):
+        """2-norm of the global force vector (x and y components)."""
+        return float(np.sqrt(np.sum(self.forces[:, :2] ** 2)))
+
+
+def read_evaluation(context, energy_scale=1.0):
+    """Per-term energies and forces of the context's current configuration.
+
+    Parameters
+    ----------
+    context : openmm.Context
+    energy_scale : float
+        The factor the System was built with; results are divided by it.
+
+    Raises
+    ------
+    BondBrokenError
+        If the energy is not finite because a FENE bond is at or past R_F.
+    FloatingPointError
+        If the energy or forces are not finite for another reason.
+    """
+    terms = {}
+    for name, group in FORCE_GROUPS.items():
+        state = context.getState(getEnergy=True, groups={group})
+        terms[name] = state.getPotentialEnergy().value_in_unit(openmm.unit.kilojoule_per_mole)
+    state = context.getState(getForces=True, getPositions=True)
+    forces = state.getForces(asNumpy=True).value_in_unit(
+        openmm.unit.kilojoule_per_mole / openmm.unit.nanometer
+    )
+    values = np.array(list(terms.values()))
+    if not (np.all(np.isfinite(values)) and np.all(np.isfinite(forces))):
+        positions = state.getPositions(asNumpy=True).value_in_unit(openmm.unit.nanometer)
+        box = state.getPeriodicBoxVectors(asNumpy=True).value_in_unit(openmm.unit.nanometer)
+        _raise_broken_bonds(context.getSystem(), positions, box[0, 0])
+        raise FloatingPointError("OpenMM returned a non-finite energy or force")
+    scale = 1.0 / energy_scale
+    return PlatformEvaluation(
+        energy=scale * float(values.sum()),
+        energy_wca=scale * terms["wca"],
+        energy_fene=scale * terms["fene"],
+        energy_bend=scale * terms["bend"],
+        forces=scale * np.asarray(forces),
+    )
+
+
+def _raise_broken_bonds(system, positions, box_length):
+    fene = system.getForce(next(
+        k for k in range(system.getNumForces())
+        if system.getForce(k).getForceGroup() == FORCE_GROUPS["fene"]
+    ))
+    bonds = np.array([fene.getBondParameters(b)[:2] for b in range(fene.getNumBonds())])
+    globals_ = {
+        fene.getGlobalParameterName(k): fene.getGlobalParameterDefaultValue(k)
+        for k in range(fene.getNumGlobalParameters())
+    }
+    r_max = globals_["RF"] * globals_["sig"]
+    d = minimum_image(positions[bonds[:, 0], :2] - positions[bonds[:, 1], :2], box_length)
+    r = np.linalg.norm(d, axis=1)
+    broken = r >= r_max
+    if broken.any():
+        raise BondBrokenError(bonds[broken], r[broken], r_max)

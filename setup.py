@@ -1,0 +1,13 @@
+"""Packaging for openmm-rings.
+
+The parameter sets live in the top-level ``forcefield/`` folder (data beside the
+code, as the design card lays out) and install as ``openmm_rings.forcefield``.
+"""
+
+from setuptools import setup
+
+setup(
+    packages=["openmm_rings", "openmm_rings.analysis", "openmm_rings.forcefield"],
+    package_dir={"openmm_rings": "openmm_rings", "openmm_rings.forcefield": "forcefield"},
+    package_data={"openmm_rings.forcefield": ["*.yaml"]},
+)
