@@ -1,5 +1,5 @@
 # Size-polydisperse rings: n_m per ring, uniform over the integers
-# [n - h, n + h] with h chosen so the standard deviation is closest to 30 % of
+# [n - h, n + h] with the smallest h whose standard deviation reaches 30 % of
 # the mean (48..152 for n = 100, standard deviation 30.3).
 label: P30
 n_rings: 1000

@@ -21,9 +21,7 @@ def available_parameter_sets():
     """
     files = resources.files(__name__).iterdir()
     return sorted(
-        f.name[: -len(".yaml")]
-        for f in files
-        if f.name.endswith(".yaml") and f.name != _MODEL_FILE
+        f.name[: -len(".yaml")] for f in files if f.name.endswith(".yaml") and f.name != _MODEL_FILE
     )
 
 

@@ -49,8 +49,9 @@ class Assembly:
         Ring membership, bonds, angles.
     """
 
-    def __init__(self, ring_sizes, ring_K, positions, box_length, constants=None,
-                 population=None, seed=None):
+    def __init__(
+        self, ring_sizes, ring_K, positions, box_length, constants=None, population=None, seed=None
+    ):
         ring_sizes = np.asarray(ring_sizes, dtype=np.int64)
         ring_K = np.asarray(ring_K, dtype=float)
         _check_rings(ring_sizes, ring_K)
@@ -62,8 +63,7 @@ class Assembly:
         self.positions = _check_positions(positions, self.topology.n_monomers)
 
     @classmethod
-    def from_arrays(cls, ring_sizes, ring_K, box_length, positions=None, constants=None,
-                    seed=0):
+    def from_arrays(cls, ring_sizes, ring_K, box_length, positions=None, constants=None, seed=0):
         """Assembly of explicit rings.
 
         Parameters
@@ -86,8 +86,16 @@ class Assembly:
         return cls(ring_sizes, ring_K, positions, box_length, constants, seed=seed)
 
     @classmethod
-    def generate(cls, system="M0", n_rings=None, mean_monomers=None, density=None,
-                 packing_fraction=None, seed=0, **population_overrides):
+    def generate(
+        cls,
+        system="M0",
+        n_rings=None,
+        mean_monomers=None,
+        density=None,
+        packing_fraction=None,
+        seed=0,
+        **population_overrides,
+    ):
         """Sample a population and place it as regular polygons at low density.
 
         Parameters
@@ -247,11 +255,14 @@ def place_rings(ring_sizes, box_length, constants, rng):
     """
     bond = constants.equilibrium_bond_length()
     radii = circumradius(ring_sizes, bond)
-    centers = place_disks(radii, box_length, rng, gap=constants.wca_cutoff)
+    centers = place_disks(radii + 0.5 * constants.wca_cutoff, box_length, rng)
     angles = rng.uniform(0.0, 2.0 * np.pi, size=len(ring_sizes))
-    xy = np.concatenate([
-        regular_polygon(n, bond, c, t) for n, c, t in zip(ring_sizes.tolist(), centers, angles)
-    ])
+    xy = np.concatenate(
+        [
+            regular_polygon(n, bond, c, t)
+            for n, c, t in zip(ring_sizes.tolist(), centers, angles, strict=False)
+        ]
+    )
     return np.column_stack([wrap(xy, box_length), np.zeros(len(xy))])
 
 
@@ -260,7 +271,8 @@ def _check_rings(ring_sizes, ring_K):
         raise ParameterError("ring_sizes", "must be a non-empty 1-D array")
     if ring_sizes.min() < MIN_RING_SIZE:
         raise ParameterError(
-            "ring_sizes", f"every ring needs at least {MIN_RING_SIZE} monomers, got {ring_sizes.min()}"
+            "ring_sizes",
+            f"every ring needs at least {MIN_RING_SIZE} monomers, got {ring_sizes.min()}",
         )
     if ring_K.shape != ring_sizes.shape:
         raise ParameterError("ring_K", f"must have one value per ring ({len(ring_sizes)})")
@@ -271,7 +283,9 @@ def _check_rings(ring_sizes, ring_K):
 def _check_positions(positions, n_monomers):
     positions = np.array(positions, dtype=float)
     if positions.shape != (n_monomers, 3):
-        raise ParameterError("positions", f"must have shape ({n_monomers}, 3), got {positions.shape}")
+        raise ParameterError(
+            "positions", f"must have shape ({n_monomers}, 3), got {positions.shape}"
+        )
     if np.any(positions[:, 2] != 0.0):
         raise ParameterError("positions", "z must be exactly 0 (the model is two-dimensional)")
     return positions

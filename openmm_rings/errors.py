@@ -35,7 +35,8 @@ class BondBrokenError(RuntimeError):
         self.bonds = bonds
         self.lengths = lengths
         shown = ", ".join(
-            f"{i}-{j} (r = {r:.4f})" for (i, j), r in list(zip(bonds.tolist(), lengths))[:5]
+            f"{i}-{j} (r = {r:.4f})"
+            for (i, j), r in list(zip(bonds.tolist(), lengths, strict=False))[:5]
         )
         more = f" and {len(bonds) - 5} more" if len(bonds) > 5 else ""
         super().__init__(

@@ -64,24 +64,26 @@ def minimum_image(vectors, box_length):
     return vectors - box_length * np.round(vectors / box_length)
 
 
-def place_disks(radii, box_length, rng, gap=0.0):
+def place_disks(radii, box_length, rng, attempts=10):
     """Centres of non-overlapping disks in a periodic square box.
 
     Disks start on a square lattice (random assignment of disks to sites). If the
     lattice spacing is too small for the largest disk, overlaps are removed by
     minimising a harmonic overlap energy, which has zero-energy solutions at any
-    packing fraction well below random close packing.
+    packing fraction well below random close packing; a start that jams is retried
+    from uniformly random centres, up to ``attempts`` times in all.
 
     Parameters
     ----------
     radii : ndarray, shape (n,)
-        Disk radii (reduced units).
+        Exclusion radii (reduced units): disks i and j end at least
+        ``radii[i] + radii[j]`` apart.
     box_length : float
         Box side L.
     rng : numpy.random.Generator
-        Seeded generator (site assignment).
-    gap : float
-        Extra clearance between disk surfaces.
+        Seeded generator (site assignment, random restarts).
+    attempts : int
+        Starts to try before giving up.
 
     Returns
     -------
@@ -100,22 +102,22 @@ def place_disks(radii, box_length, rng, gap=0.0):
     grid = (np.arange(n_side) + 0.5) * spacing
     sites = np.stack(np.meshgrid(grid, grid, indexing="ij"), axis=-1).reshape(-1, 2)
     centers = sites[rng.permutation(len(sites))[:n]]
-    if spacing >= 2.0 * radii.max() + gap:
+    if spacing >= 2.0 * radii.max():
         return centers
-    contact = 2.0 * radii.max() + gap
-    if contact >= box_length / 2:
-        raise ParameterError("density", "too high: the box is smaller than two rings across")
-    margin = 1e-6 * contact
-    flat = _relax_overlaps(centers.ravel(), radii + 0.5 * (gap + margin), box_length)
-    centers = np.mod(flat.reshape(n, 2), box_length)
-    if _worst_overlap(centers, radii + 0.5 * gap, box_length) > 0.0:
-        phi = np.pi * np.sum(radii**2) / box_length**2
-        raise ParameterError(
-            "density",
-            f"too high to place the rings without overlap (disk packing fraction {phi:.3f});"
-            " lower the starting density or packing fraction",
-        )
-    return centers
+    phi = np.pi * np.sum(radii**2) / box_length**2
+    if 4.0 * radii.max() >= box_length:
+        raise ParameterError("density", "too high: the box is less than two rings across")
+    for _ in range(attempts):
+        flat = _relax_overlaps(centers.ravel(), radii * (1.0 + 1e-6), box_length)
+        centers = wrap(flat.reshape(n, 2), box_length)
+        if _worst_overlap(centers, radii, box_length) == 0.0:
+            return centers
+        centers = rng.uniform(0.0, box_length, size=(n, 2))
+    raise ParameterError(
+        "density",
+        f"too high to place the rings without overlap (their exclusion disks would"
+        f" cover {phi:.3f} of the box); lower the starting density or packing fraction",
+    )
 
 
 def _pairs_within(centers, box_length, distance):
@@ -149,8 +151,13 @@ def _relax_overlaps(flat, radii, box_length):
         return 0.5 * np.sum(overlap**2), grad.ravel()
 
     for _ in range(20):
-        result = minimize(energy, flat, jac=True, method="L-BFGS-B",
-                          options={"maxiter": 20000, "gtol": 0.0, "ftol": 0.0})
+        result = minimize(
+            energy,
+            flat,
+            jac=True,
+            method="L-BFGS-B",
+            options={"maxiter": 20000, "gtol": 0.0, "ftol": 0.0},
+        )
         flat = result.x
         if result.fun == 0.0:
             break

@@ -71,7 +71,9 @@ class ModelConstants:
         """Shifted WCA energy at distance ``r`` (zero beyond the cutoff)."""
         r = np.asarray(r, dtype=float)
         s6 = (self.sigma / r) ** 6
-        return np.where(r < self.wca_cutoff, 4.0 * self.epsilon * (s6 * s6 - s6) + self.epsilon, 0.0)
+        return np.where(
+            r < self.wca_cutoff, 4.0 * self.epsilon * (s6 * s6 - s6) + self.epsilon, 0.0
+        )
 
     def wca_force(self, r):
         """Radial WCA force ``-dU/dr`` at distance ``r`` (zero beyond the cutoff)."""
@@ -86,5 +88,10 @@ class ModelConstants:
         isolated ring: the bending energy depends only on angles, so it exerts no
         net radial force on a regular polygon.
         """
-        return brentq(lambda r: float(self.bond_force(r)), 0.8 * self.sigma, self.wca_cutoff,
-                      xtol=1e-15, rtol=1e-15)
+        return brentq(
+            lambda r: float(self.bond_force(r)),
+            0.8 * self.sigma,
+            self.wca_cutoff,
+            xtol=1e-15,
+            rtol=1e-15,
+        )

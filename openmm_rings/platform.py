@@ -21,7 +21,9 @@ _PRECISION_PROPERTY = {"CUDA": "Precision", "OpenCL": "Precision"}
 
 def available_platforms():
     """Names of the OpenMM platforms this installation can load."""
-    return [openmm.Platform.getPlatform(i).getName() for i in range(openmm.Platform.getNumPlatforms())]
+    return [
+        openmm.Platform.getPlatform(i).getName() for i in range(openmm.Platform.getNumPlatforms())
+    ]
 
 
 def select_platform(name=None):
@@ -150,10 +152,13 @@ def read_evaluation(context, energy_scale=1.0):
 
 
 def _raise_broken_bonds(system, positions, box_length):
-    fene = system.getForce(next(
-        k for k in range(system.getNumForces())
-        if system.getForce(k).getForceGroup() == FORCE_GROUPS["fene"]
-    ))
+    fene = system.getForce(
+        next(
+            k
+            for k in range(system.getNumForces())
+            if system.getForce(k).getForceGroup() == FORCE_GROUPS["fene"]
+        )
+    )
     bonds = np.array([fene.getBondParameters(b)[:2] for b in range(fene.getNumBonds())])
     globals_ = {
         fene.getGlobalParameterName(k): fene.getGlobalParameterDefaultValue(k)

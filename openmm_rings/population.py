@@ -23,8 +23,8 @@ def size_half_width(mean_monomers, polydispersity):
     """Half width h of the integer uniform law on [n - h, n + h] for a size polydispersity.
 
     The discrete uniform law on 2h + 1 integers has variance h (h + 1) / 3; h is the
-    integer whose standard deviation is closest to ``polydispersity * mean_monomers``
-    (h = 52, std 30.3, for n = 100 at 30 %).
+    smallest integer whose standard deviation reaches ``polydispersity * mean_monomers``
+    (h = 52, sizes 48..152, std 30.3 for n = 100 at 30 %, as in SPEC section 1).
 
     Parameters
     ----------
@@ -39,7 +39,8 @@ def size_half_width(mean_monomers, polydispersity):
     """
     target = polydispersity * mean_monomers
     h = np.arange(0, mean_monomers + 1)
-    return int(h[np.argmin(np.abs(np.sqrt(h * (h + 1) / 3.0) - target))])
+    reached = np.sqrt(h * (h + 1) / 3.0) >= target * (1.0 - 1e-12)
+    return int(h[np.argmax(reached)]) if reached.any() else mean_monomers
 
 
 @dataclass(frozen=True)
@@ -110,7 +111,9 @@ class RingPopulation:
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(overrides) - known)
         if unknown:
-            raise ParameterError(unknown[0], f"unknown parameter; allowed: {', '.join(sorted(known))}")
+            raise ParameterError(
+                unknown[0], f"unknown parameter; allowed: {', '.join(sorted(known))}"
+            )
         try:
             values = forcefield.load_parameter_set(name)
         except KeyError as err:
@@ -143,8 +146,9 @@ class RingPopulation:
         n_min, n_max = self.size_range()
         sizes = rng.integers(n_min, n_max + 1, size=self.n_rings)
         half = np.sqrt(3.0) * self.stiffness_polydispersity * self.mean_stiffness
-        stiffness = rng.uniform(self.mean_stiffness - half, self.mean_stiffness + half,
-                                size=self.n_rings)
+        stiffness = rng.uniform(
+            self.mean_stiffness - half, self.mean_stiffness + half, size=self.n_rings
+        )
         return sizes.astype(np.int64), stiffness
 
 

@@ -81,7 +81,9 @@ def build_system(topology, constants, box_length, energy_scale=1.0):
     bend = openmm.CustomAngleForce(_BEND)
     bend.addPerAngleParameter("K")
     bend.setUsesPeriodicBoundaryConditions(True)
-    for (i, j, k), stiffness in zip(topology.angles.tolist(), topology.angle_K * energy_scale):
+    for (i, j, k), stiffness in zip(
+        topology.angles.tolist(), topology.angle_K * energy_scale, strict=False
+    ):
         bend.addAngle(i, j, k, [float(stiffness)])
     bend.setForceGroup(BEND_GROUP)
     system.addForce(bend)

@@ -1,0 +1,79 @@
+"""The ``openmm-rings`` command line.
+
+Exit codes: 0 success, 1 runtime failure, 2 bad input (the message names the field).
+"""
+
+import argparse
+import sys
+
+from openmm_rings.errors import ParameterError
+
+
+def _demo(args):
+    from openmm_rings import Assembly
+    from openmm_rings.platform import select_platform
+
+    assembly = Assembly.generate(
+        args.system, n_rings=args.n_rings, mean_monomers=args.mean_monomers, seed=args.seed
+    )
+    platform_name = select_platform(args.platform)[0].getName()
+    numpy_result = assembly.evaluate()
+    openmm_result = assembly.evaluate_openmm(platform_name=platform_name)
+    n = assembly.n_monomers
+    print(
+        f"system {args.system}: {assembly.topology.n_rings} rings, {n} monomers, "
+        f"L = {assembly.box_length:.4f}, rho = {assembly.density:.5f} (seed {args.seed})"
+    )
+    print(f"{'':>22}{'numpy (float64)':>20}{'OpenMM ' + platform_name:>20}")
+    for label, attr in (
+        ("E / N", "energy"),
+        ("E_wca / N", "energy_wca"),
+        ("E_fene / N", "energy_fene"),
+        ("E_bend / N", "energy_bend"),
+    ):
+        print(
+            f"{label:>22}{getattr(numpy_result, attr) / n:>20.12f}"
+            f"{getattr(openmm_result, attr) / n:>20.12f}"
+        )
+    print(f"{'|F|_2':>22}{numpy_result.fnorm:>20.3e}{openmm_result.fnorm:>20.3e}")
+    print(f"{'P':>22}{numpy_result.pressure:>20.3e}")
+    return 0
+
+
+def build_parser():
+    """The argument parser of ``openmm-rings``."""
+    parser = argparse.ArgumentParser(
+        prog="openmm-rings",
+        description="Athermal quasistatic compression of 2-D deformable ring polymers.",
+    )
+    commands = parser.add_subparsers(dest="command", required=True)
+    demo = commands.add_parser(
+        "demo", help="build a small assembly and print its energy and pressure"
+    )
+    demo.add_argument("--system", default="M0", help="parameter set: M0, K30, P30 (default M0)")
+    demo.add_argument("--n-rings", type=int, default=16, help="number of rings (default 16)")
+    demo.add_argument(
+        "--mean-monomers", type=int, default=32, help="mean monomers per ring (default 32)"
+    )
+    demo.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    demo.add_argument(
+        "--platform",
+        default=None,
+        help="OpenMM platform (default: fastest double precision present)",
+    )
+    demo.set_defaults(handler=_demo)
+    return parser
+
+
+def main(argv=None):
+    """Entry point of the console script; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except ParameterError as err:
+        print(f"openmm-rings: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

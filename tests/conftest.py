@@ -1,0 +1,42 @@
+"""Shared fixtures: tiny assemblies and the LAMMPS reference vectors."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from openmm_rings import Assembly
+
+LAMMPS_DIR = Path(__file__).parent / "data" / "lammps"
+LAMMPS_CASES = sorted(p.stem for p in LAMMPS_DIR.glob("*.npz"))
+
+
+def load_lammps_case(name):
+    """One LAMMPS reference configuration as (assembly, dict of arrays)."""
+    data = dict(np.load(LAMMPS_DIR / f"{name}.npz"))
+    assembly = Assembly.from_arrays(
+        data["ring_sizes"], data["ring_K"], float(data["box_length"]), positions=data["positions"]
+    )
+    return assembly, data
+
+
+@pytest.fixture(params=LAMMPS_CASES)
+def lammps_case(request):
+    """Each LAMMPS reference configuration in turn."""
+    return load_lammps_case(request.param)
+
+
+@pytest.fixture
+def overlapping_assembly():
+    """Nine 16-monomer rings squeezed so that rings overlap and bonds are strained.
+
+    Returns the assembly and a perturbed configuration in a box 0.85 x its own,
+    with monomers pushed across the periodic boundary.
+    """
+    assembly = Assembly.generate("K30", n_rings=9, mean_monomers=16, packing_fraction=0.75, seed=7)
+    rng = np.random.default_rng(11)
+    length = 0.85 * assembly.box_length
+    positions = assembly.positions * [0.85, 0.85, 0.0]
+    positions[:, :2] += rng.normal(scale=0.05, size=(assembly.n_monomers, 2))
+    positions[:, :2] += 0.5 * length
+    return assembly, positions, length
