@@ -1,6 +1,8 @@
 """The ``openmm-rings`` command line.
 
-Exit codes: 0 success, 1 runtime failure, 2 bad input (the message names the field).
+Exit codes: 0 success, 1 runtime failure, 2 bad input (the message names the field),
+3 a run that finished with steps that did not reach the force tolerance (flagged in
+observables.csv).
 """
 
 import argparse
@@ -40,6 +42,33 @@ def _demo(args):
     return 0
 
 
+def _validate(args):
+    from openmm_rings.protocol import Run, load_protocol
+
+    run = Run(load_protocol(args.protocol), directory=".")
+    assembly = run.assembly
+    print(
+        f"{args.protocol}: valid. {assembly.topology.n_rings} rings, {assembly.n_monomers} "
+        f"monomers, rho_0 = {assembly.density:.5f}, at most {run.total_steps} steps."
+    )
+    return 0
+
+
+def _run(args):
+    from openmm_rings.protocol import Run
+
+    run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)
+    if run.complete:
+        print(f"{args.out}: run already complete, nothing to do")
+        return 0
+    status = run.execute()
+    print(
+        f"{args.out}: {status['status']}, {status['steps']} steps, "
+        f"{status['unconverged_steps']} not converged"
+    )
+    return 0 if status["unconverged_steps"] == 0 else 3
+
+
 def build_parser():
     """The argument parser of ``openmm-rings``."""
     parser = argparse.ArgumentParser(
@@ -62,6 +91,22 @@ def build_parser():
         help="OpenMM platform (default: fastest double precision present)",
     )
     demo.set_defaults(handler=_demo)
+
+    validate = commands.add_parser("validate", help="check a protocol file, run nothing")
+    validate.add_argument("protocol", help="protocol YAML file")
+    validate.set_defaults(handler=_validate)
+
+    run = commands.add_parser("run", help="run a protocol into a run directory")
+    run.add_argument("protocol", help="protocol YAML file")
+    run.add_argument("--out", required=True, help="run directory (must not exist unless --resume)")
+    run.add_argument("--resume", action="store_true", help="continue the run in --out")
+    run.add_argument(
+        "--platform",
+        default=None,
+        help="OpenMM platform (default: the protocol's, else the fastest "
+        "double-precision platform present)",
+    )
+    run.set_defaults(handler=_run)
     return parser
 
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import openmm
 
-from openmm_rings.errors import BondBrokenError
+from openmm_rings.errors import BondBrokenError, ParameterError
 from openmm_rings.geometry import minimum_image
 from openmm_rings.system import FORCE_GROUPS
 
@@ -44,14 +44,16 @@ def select_platform(name=None):
 
     Raises
     ------
-    ValueError
-        If the named platform is not available.
+    ParameterError
+        ``platform``, if the named platform is not available.
     """
     present = available_platforms()
     if name is None:
         name = next(p for p in DOUBLE_PRECISION_ORDER if p in present)
     if name not in present:
-        raise ValueError(f"platform {name!r} is not available; present: {', '.join(present)}")
+        raise ParameterError(
+            "platform", f"{name!r} is not available; present: {', '.join(present)}"
+        )
     properties = {_PRECISION_PROPERTY[name]: "double"} if name in _PRECISION_PROPERTY else {}
     return openmm.Platform.getPlatformByName(name), properties
 

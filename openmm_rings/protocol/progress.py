@@ -1,0 +1,82 @@
+"""Progress display for long runs: a one-line bar on a terminal, leg summaries in logs."""
+
+import sys
+import time
+
+
+class Progress:
+    """Reports steps of a run.
+
+    On a terminal it redraws one line (step, rho, P, |F|, rate, ETA) at most a few
+    times a second; elsewhere (a log file, a cluster job) it writes one plain line
+    per finished leg and nothing else.
+
+    Parameters
+    ----------
+    total : int
+        Expected number of steps (an upper bound when limit cycles may end early).
+    stream : file, optional
+        Defaults to ``sys.stderr``.
+    interval : float
+        Minimum seconds between redraws on a terminal.
+    """
+
+    def __init__(self, total, stream=None, interval=0.2):
+        self.total = max(int(total), 1)
+        self.stream = stream if stream is not None else sys.stderr
+        self.interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.interval = interval
+        self._start = time.monotonic()
+        self._first_step = None
+        self._last_draw = 0.0
+
+    def update(self, row):
+        """Show the state after one step (a row of observables)."""
+        if self._first_step is None:
+            self._first_step = (row["step"], time.monotonic())
+        now = time.monotonic()
+        if not self.interactive or now - self._last_draw < self.interval:
+            return
+        self._last_draw = now
+        self.stream.write("\r" + self._line(row, now) + "\x1b[K")
+        self.stream.flush()
+
+    def leg_done(self, row):
+        """Mark the end of a leg (a turning point)."""
+        text = self._line(row, time.monotonic())
+        if self.interactive:
+            self.stream.write("\r" + text + "\x1b[K\n")
+        else:
+            self.stream.write(f"leg {row['leg']} done: {text}\n")
+        self.stream.flush()
+
+    def close(self):
+        """End the display."""
+        if self.interactive:
+            self.stream.write("\n")
+            self.stream.flush()
+
+    def _line(self, row, now):
+        step0, t0 = self._first_step if self._first_step else (row["step"], now)
+        done = row["step"] - step0
+        rate = done / (now - t0) if now > t0 and done > 0 else 0.0
+        left = self.total - row["step"]
+        eta = _clock(left / rate) if rate > 0 else "--:--"
+        width = 20
+        filled = int(width * min(row["step"] / self.total, 1.0))
+        flag = "" if row["converged"] else " NOT CONVERGED"
+        return (
+            f"[{'#' * filled}{'.' * (width - filled)}] step {row['step']}/{self.total} "
+            f"cycle {row['cycle']} rho {row['rho']:.5f} P {row['P']:.3e} "
+            f"|F| {row['fnorm']:.1e}{flag} {rate:.2f} steps/s ETA {eta}"
+        )
+
+
+def _clock(seconds):
+    seconds = int(seconds)
+    hours, rest = divmod(seconds, 3600)
+    return (
+        f"{hours}:{rest // 60:02d}:{rest % 60:02d}"
+        if hours
+        else f"{rest // 60:02d}:{rest % 60:02d}"
+    )

@@ -1,0 +1,370 @@
+"""The protocol runner: from a resolved protocol to a complete run directory.
+
+A run directory holds::
+
+    protocol.yaml     the resolved protocol (defaults filled in, seed fixed)
+    topology.psf      rings as residues, with every bond (mdtraj, VMD)
+    trajectory.nc     AMBER NetCDF frames with density, step, cycle, pressure per frame
+    observables.csv   one row per quasistatic step (columns in observe.COLUMNS)
+    checkpoint.npz    double-precision state and schedule cursor, written atomically
+    status.json       running / done / failed, with counts of steps and unconverged steps
+
+Every step is rescale -> minimize -> verify (float64 force norm) -> observe -> write.
+Checkpoints are written every ``output.checkpoint_every`` steps and at every turning
+point, after the table and trajectory are flushed to disk; a resumed run truncates
+both to the checkpoint and continues, so its outputs equal an uninterrupted run's.
+"""
+
+import hashlib
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from openmm_rings import io
+from openmm_rings.assembly import Assembly
+from openmm_rings.dynamics import equilibrate
+from openmm_rings.errors import ParameterError
+from openmm_rings.minimize import Minimizer, validate_options
+from openmm_rings.population import RingPopulation
+from openmm_rings.protocol.observe import COLUMNS, state_observables
+from openmm_rings.protocol.progress import Progress
+from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
+from openmm_rings.protocol.schema import resolve
+from openmm_rings.protocol.step import quasistatic_step
+
+PROTOCOL_FILE = "protocol.yaml"
+TOPOLOGY_FILE = "topology.psf"
+TRAJECTORY_FILE = "trajectory.nc"
+OBSERVABLES_FILE = "observables.csv"
+CHECKPOINT_FILE = "checkpoint.npz"
+STATUS_FILE = "status.json"
+FRAME_VARIABLES = ("density", "step", "cycle", "pressure")
+
+_SYSTEM_FIELDS = {
+    "n_rings",
+    "mean_monomers",
+    "mean_stiffness",
+    "size_polydispersity",
+    "stiffness_polydispersity",
+    "system",
+}
+
+
+def load_protocol(path):
+    """Read and resolve a protocol YAML file.
+
+    Raises
+    ------
+    ParameterError
+        ``protocol`` for a missing or unparsable file, else the invalid field.
+    """
+    try:
+        raw = yaml.safe_load(Path(path).read_text())
+    except FileNotFoundError:
+        raise ParameterError("protocol", f"no such file: {path}") from None
+    except yaml.YAMLError as err:
+        raise ParameterError("protocol", f"{path} is not valid YAML: {err}") from None
+    return resolve(raw, minimizer_options=validate_options)
+
+
+def build_assembly(protocol):
+    """The assembly a resolved protocol describes, generated at its starting density.
+
+    Raises
+    ------
+    ParameterError
+        With the field prefixed by its section (``system.n_rings``, ``initial.density``).
+    """
+    system, initial = protocol["system"], protocol["initial"]
+    overrides = {k: v for k, v in system.items() if k not in ("parameter_set", "seed")}
+    try:
+        population = RingPopulation.named(system["parameter_set"], **overrides)
+        return Assembly.generate(
+            population,
+            density=initial["density"],
+            packing_fraction=initial["packing_fraction"],
+            seed=system["seed"],
+        )
+    except ParameterError as err:
+        section = "system" if err.field in _SYSTEM_FIELDS else "initial"
+        raise ParameterError(f"{section}.{err.field}", str(err).split(": ", 1)[1]) from None
+
+
+class Run:
+    """A protocol bound to a run directory.
+
+    Construction validates everything (the protocol, the system, every leg) and
+    writes nothing; :meth:`execute` does the work.
+
+    Parameters
+    ----------
+    protocol : dict
+        A resolved protocol (:func:`load_protocol`).
+    directory : str or Path
+        The run directory.
+    platform : str, optional
+        OpenMM platform, overriding ``step.platform`` (it does not change the physics,
+        so it is not part of the protocol).
+    """
+
+    def __init__(self, protocol, directory, platform=None):
+        self.protocol = protocol
+        self.directory = Path(directory)
+        self.platform = platform or protocol["step"]["platform"]
+        self.assembly = build_assembly(protocol)
+        self.grid = DensityGrid(
+            self.assembly.n_monomers, self.assembly.box_length, protocol["step"]["alpha"]
+        )
+        self.schedule = Schedule(protocol["schedule"], self.grid)
+        try:
+            self.total_steps = self.schedule.count_steps(self.assembly.box_length)
+        except ValueError as err:
+            raise ParameterError(*err.args) from None
+        output = protocol["output"]
+        self._frame_points = {self.grid.nearest_index(rho) for rho in output["densities"]}
+
+    @classmethod
+    def open(cls, protocol_path, directory, resume=False, platform=None):
+        """Validate a protocol file against a run directory.
+
+        Parameters
+        ----------
+        protocol_path : str or Path
+        directory : str or Path
+        resume : bool
+            Continue the run in ``directory``; its stored protocol must match.
+        platform : str, optional
+
+        Raises
+        ------
+        ParameterError
+            For any invalid field, an existing directory without ``resume``, or a
+            protocol that differs from the stored one on ``resume``.
+        """
+        protocol = load_protocol(protocol_path)
+        directory = Path(directory)
+        stored_path = directory / PROTOCOL_FILE
+        if resume:
+            if not stored_path.exists():
+                raise ParameterError("--resume", f"{directory} holds no run to resume")
+            stored = yaml.safe_load(stored_path.read_text())
+            if protocol["system"]["seed"] != stored["system"]["seed"]:
+                given = yaml.safe_load(Path(protocol_path).read_text()).get("system", {})
+                if "seed" not in (given or {}):
+                    protocol["system"]["seed"] = stored["system"]["seed"]
+            if protocol != stored:
+                raise ParameterError(
+                    "--resume", f"{protocol_path} differs from the protocol stored in {stored_path}"
+                )
+        elif directory.exists() and any(directory.iterdir()):
+            raise ParameterError(
+                "--out",
+                f"{directory} exists and is not empty; pass --resume "
+                "to continue the run in it, or choose another directory",
+            )
+        return cls(protocol, directory, platform)
+
+    @property
+    def complete(self):
+        """Whether the run directory holds a finished run."""
+        status = self.directory / STATUS_FILE
+        return status.exists() and json.loads(status.read_text()).get("status") == "done"
+
+    def execute(self, progress=None):
+        """Run (or continue) the protocol to its end.
+
+        Parameters
+        ----------
+        progress : Progress, optional
+            Defaults to a :class:`Progress` on stderr.
+
+        Returns
+        -------
+        dict
+            The final status (also in ``status.json``).
+        """
+        progress = progress if progress is not None else Progress(self.total_steps)
+        minimizer = Minimizer(
+            self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
+        )
+        if (self.directory / CHECKPOINT_FILE).exists():
+            state = self._restore()
+        else:
+            state = self._begin(minimizer)
+        try:
+            self._walk(state, minimizer, progress)
+        except BaseException as err:
+            self._write_status(state, "failed", error=f"{type(err).__name__}: {err}")
+            raise
+        finally:
+            state["observables"].close()
+            state["trajectory"].close()
+            progress.close()
+        return self._write_status(state, "done")
+
+    def _walk(self, state, minimizer, progress):
+        step = self.protocol["step"]
+        cursor = state["cursor"]
+        ring_index = self.assembly.ring_index
+        checkpoint_every = self.protocol["output"]["checkpoint_every"]
+        while not cursor.done:
+            self.schedule.begin_step(cursor)
+            new_length, ends_leg = self.schedule.next_length(cursor)
+            direction = self.schedule.direction(cursor)
+            leg = cursor.legs_done
+            result = quasistatic_step(
+                minimizer,
+                state["positions"],
+                ring_index,
+                cursor.box_length,
+                new_length,
+                step["remap"],
+                step["ftol"],
+            )
+            self.schedule.record_step(cursor, new_length, result.evaluation.pressure)
+            state["positions"] = result.positions
+            state["unconverged"] += int(not result.converged)
+            row = self._row(cursor, leg, direction, result)
+            state["observables"].append(row)
+            if self._keeps_frame(cursor, ends_leg):
+                self._write_frame(state, row)
+            progress.update(row)
+            if ends_leg:
+                progress.leg_done(row)
+                self.schedule.finish_leg(cursor)
+            if ends_leg or cursor.step % checkpoint_every == 0 or cursor.done:
+                self._checkpoint(state)
+
+    def _begin(self, minimizer):
+        self.directory.mkdir(parents=True, exist_ok=True)
+        io.atomic_write_text(
+            self.directory / PROTOCOL_FILE, yaml.safe_dump(self.protocol, sort_keys=False)
+        )
+        io.write_topology(self.directory / TOPOLOGY_FILE, self.assembly.ring_sizes)
+        initial = self.protocol["initial"]
+        assembly = self.assembly
+        positions = equilibrate(
+            assembly,
+            assembly.positions,
+            assembly.box_length,
+            initial["equilibration_time"],
+            initial["temperature"],
+            initial["friction"],
+            initial["timestep"],
+            seed=self.protocol["system"]["seed"],
+            platform_name=self.platform,
+        )
+        result = minimizer.minimize(
+            positions, assembly.box_length, ftol=self.protocol["step"]["ftol"]
+        )
+        cursor = self.schedule.start()
+        state = {
+            "cursor": cursor,
+            "positions": result.positions,
+            "unconverged": int(not result.converged),
+            "observables": io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS),
+            "trajectory": io.TrajectoryWriter(
+                self.directory / TRAJECTORY_FILE, assembly.n_monomers, extra=FRAME_VARIABLES
+            ),
+        }
+        row = self._row(cursor, 0, 0, result)
+        state["observables"].append(row)
+        self._write_frame(state, row)
+        self._checkpoint(state)
+        return state
+
+    def _restore(self):
+        arrays, meta = io.load_checkpoint(self.directory / CHECKPOINT_FILE)
+        if meta["protocol_sha256"] != self._protocol_hash():
+            raise ParameterError("--resume", "the checkpoint belongs to another protocol")
+        if not np.array_equal(arrays["ring_sizes"], self.assembly.ring_sizes):
+            raise RuntimeError("checkpoint rings differ from the regenerated assembly")
+        return {
+            "cursor": Cursor(**meta["cursor"]),
+            "positions": arrays["positions"],
+            "unconverged": meta["unconverged"],
+            "observables": io.ObservablesWriter.resume(
+                self.directory / OBSERVABLES_FILE, COLUMNS, meta["rows"]
+            ),
+            "trajectory": io.TrajectoryWriter.resume(
+                self.directory / TRAJECTORY_FILE, meta["frames"]
+            ),
+        }
+
+    def _row(self, cursor, leg, direction, result):
+        row = {"step": cursor.step, "cycle": cursor.cycle, "leg": leg, "direction": direction}
+        row.update(
+            state_observables(self.assembly, result.positions, cursor.box_length, result.evaluation)
+        )
+        row.update(
+            fnorm=result.fnorm,
+            converged=bool(result.converged),
+            iterations=result.iterations,
+            force_evaluations=result.force_evaluations,
+            wall_s=result.wall_time,
+        )
+        return row
+
+    def _keeps_frame(self, cursor, ends_leg):
+        output = self.protocol["output"]
+        if ends_leg and output["turning_points"]:
+            return True
+        if output["every"] and cursor.step % output["every"] == 0:
+            return True
+        return self.grid.grid_index(cursor.box_length) in self._frame_points
+
+    def _write_frame(self, state, row):
+        state["trajectory"].write(
+            state["positions"],
+            row["L"],
+            time=row["step"],
+            density=row["rho"],
+            step=row["step"],
+            cycle=row["cycle"],
+            pressure=row["P"],
+        )
+
+    def _checkpoint(self, state):
+        rows, _ = state["observables"].flush_and_sync()
+        state["trajectory"].sync()
+        meta = {
+            "cursor": state["cursor"].as_dict(),
+            "rows": rows,
+            "frames": state["trajectory"].n_frames,
+            "unconverged": state["unconverged"],
+            "protocol_sha256": self._protocol_hash(),
+        }
+        io.save_checkpoint(
+            self.directory / CHECKPOINT_FILE,
+            {
+                "positions": state["positions"],
+                "ring_sizes": self.assembly.ring_sizes,
+                "ring_K": self.assembly.ring_K,
+            },
+            meta,
+        )
+        self._write_status(state, "running")
+
+    def _protocol_hash(self):
+        text = yaml.safe_dump(self.protocol, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def _write_status(self, state, status, error=None):
+        cursor = state["cursor"]
+        summary = {
+            "status": status,
+            "steps": cursor.step,
+            "expected_steps": self.total_steps,
+            "cycles": cursor.cycle,
+            "unconverged_steps": state["unconverged"],
+            "limit_cycles": cursor.converged_cycles,
+            "platform": self.platform,
+            "updated": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        }
+        if error:
+            summary["error"] = error
+        io.atomic_write_text(self.directory / STATUS_FILE, json.dumps(summary, indent=2))
+        return summary

@@ -1,0 +1,251 @@
+"""Walking a protocol's schedule: legs, repeated blocks, limit cycles, the density grid.
+
+Box lengths of interior steps lie on the grid L_j = L_0 alpha^j (integer j, L_0 the
+quenched initial box), computed afresh from j each time, so decompression revisits
+the compression densities bit for bit (alpha_2 = 1 / alpha_1 exactly). Every leg
+ends exactly on its target density: its last step is clipped (smaller than alpha).
+Probe and frame densities are snapped to the nearest grid point.
+
+The :class:`Cursor` is the whole position in the schedule as plain data, so that a
+checkpoint can store it and a resumed run continue from it.
+"""
+
+import math
+from dataclasses import asdict, dataclass, field
+
+SNAP = 1e-6
+"""Grid distances below this fraction of a step count as on the grid point."""
+
+
+@dataclass(frozen=True)
+class DensityGrid:
+    """The density lattice of a run.
+
+    Parameters
+    ----------
+    n_monomers : int
+    box_length : float
+        L_0, the box side at j = 0.
+    alpha : float
+        Compression factor per step, in (0, 1).
+    """
+
+    n_monomers: int
+    box_length: float
+    alpha: float
+
+    def length(self, j):
+        """Box side of grid point ``j`` (int)."""
+        return self.box_length * self.alpha**j
+
+    def index(self, box_length):
+        """Real-valued grid coordinate of a box side."""
+        return math.log(box_length / self.box_length) / math.log(self.alpha)
+
+    def length_at_density(self, rho):
+        """Box side at monomer density ``rho``."""
+        return math.sqrt(self.n_monomers / rho)
+
+    def nearest_index(self, rho):
+        """Grid point nearest a density."""
+        return round(self.index(self.length_at_density(rho)))
+
+    def next_length(self, box_length, target_length):
+        """The next step's box side from ``box_length`` towards ``target_length``.
+
+        Returns
+        -------
+        length : float
+            The next grid point, or exactly ``target_length`` when the next grid
+            point would reach or pass it.
+        ends_leg : bool
+            Whether this step lands on the target.
+        """
+        j, j_target = self.index(box_length), self.index(target_length)
+        if j_target > j:
+            j_next = math.floor(j + SNAP) + 1
+            if j_next >= j_target - SNAP:
+                return target_length, True
+        else:
+            j_next = math.ceil(j - SNAP) - 1
+            if j_next <= j_target + SNAP:
+                return target_length, True
+        return self.length(j_next), False
+
+    def grid_index(self, box_length):
+        """Integer grid point of a box side, or None when it is off the grid."""
+        j = self.index(box_length)
+        return round(j) if abs(j - round(j)) < SNAP else None
+
+
+@dataclass
+class Cursor:
+    """Position in a schedule (plain data, JSON-serialisable).
+
+    Attributes
+    ----------
+    item : int
+        Index of the schedule item (leg or block) being walked.
+    repetition : int
+        Repetition of the current block, from 0.
+    leg : int
+        Leg within the current item.
+    step : int
+        Quasistatic steps done so far (0 is the initial state).
+    cycle : int
+        Cycle counter: the number of compression legs begun so far, so a cycle is
+        one compression and the decompression after it, whatever the blocks.
+    legs_done : int
+        Legs completed so far.
+    box_length : float
+        Current box side.
+    probes : dict
+        For ``until`` blocks: pressure at each probe grid point, per repetition and
+        leg, ``{"rep": {"leg:j": P}}``.
+    converged_cycles : dict
+        For each ``until`` block (by item index) the repetition at which the limit
+        cycle was reached, or -1 when ``max_cycles`` ran out first.
+    done : bool
+    """
+
+    item: int = 0
+    repetition: int = 0
+    leg: int = 0
+    step: int = 0
+    cycle: int = 0
+    legs_done: int = 0
+    steps_in_leg: int = 0
+    box_length: float = 0.0
+    probes: dict = field(default_factory=dict)
+    converged_cycles: dict = field(default_factory=dict)
+    done: bool = False
+
+    def as_dict(self):
+        """The cursor as plain data."""
+        return asdict(self)
+
+
+class Schedule:
+    """A resolved schedule walked over a density grid.
+
+    Parameters
+    ----------
+    items : list of dict
+        The resolved ``schedule`` section (legs ``{"to": rho}`` and blocks).
+    grid : DensityGrid
+    """
+
+    def __init__(self, items, grid):
+        self.items = items
+        self.grid = grid
+
+    def start(self):
+        """A cursor at the beginning, at the grid origin."""
+        return Cursor(box_length=self.grid.box_length)
+
+    def legs_of(self, item):
+        """Leg targets of a schedule item."""
+        return item["legs"] if "legs" in item else [item]
+
+    def target(self, cursor):
+        """Target density of the current leg."""
+        return self.legs_of(self.items[cursor.item])[cursor.leg]["to"]
+
+    def direction(self, cursor):
+        """+1 for a compression leg, -1 for decompression."""
+        target = self.grid.length_at_density(self.target(cursor))
+        return 1 if target < cursor.box_length else -1
+
+    def next_length(self, cursor):
+        """Box side of the next step and whether it ends the current leg."""
+        return self.grid.next_length(
+            cursor.box_length, self.grid.length_at_density(self.target(cursor))
+        )
+
+    def begin_step(self, cursor):
+        """Count a new cycle when a compression leg takes its first step."""
+        if cursor.steps_in_leg == 0 and self.direction(cursor) == 1:
+            cursor.cycle += 1
+
+    def record_step(self, cursor, box_length, pressure):
+        """Advance the cursor by one step; remember P at probe grid points."""
+        cursor.step += 1
+        cursor.steps_in_leg += 1
+        cursor.box_length = box_length
+        item = self.items[cursor.item]
+        if "until" in item:
+            j = self.grid.grid_index(box_length)
+            if j in {self.grid.nearest_index(p) for p in item["until"]["probes"]}:
+                rep = cursor.probes.setdefault(str(cursor.repetition), {})
+                rep[f"{cursor.leg}:{j}"] = pressure
+
+    def finish_leg(self, cursor):
+        """Move past the current leg; decide block repetitions and limit cycles."""
+        cursor.legs_done += 1
+        cursor.steps_in_leg = 0
+        item = self.items[cursor.item]
+        cursor.leg += 1
+        if cursor.leg < len(self.legs_of(item)):
+            return
+        cursor.leg = 0
+        if "repeat" in item and cursor.repetition + 1 < item["repeat"]:
+            cursor.repetition += 1
+            return
+        if "until" in item and not self._limit_cycle_reached(cursor, item):
+            cursor.repetition += 1
+            return
+        cursor.item += 1
+        cursor.repetition = 0
+        cursor.probes = {}
+        cursor.done = cursor.item == len(self.items)
+
+    def _limit_cycle_reached(self, cursor, item):
+        rule = item["until"]
+        now = cursor.probes.get(str(cursor.repetition), {})
+        before = cursor.probes.get(str(cursor.repetition - 1))
+        if before is not None and now and set(now) == set(before):
+            change = max(abs(now[k] - before[k]) for k in now)
+            if change < rule["tolerance"]:
+                cursor.converged_cycles[str(cursor.item)] = cursor.repetition + 1
+                return True
+        if cursor.repetition + 1 >= rule["max_cycles"]:
+            cursor.converged_cycles[str(cursor.item)] = -1
+            return True
+        return False
+
+    def count_steps(self, box_length):
+        """Steps of the whole schedule from a starting box (until blocks at max_cycles).
+
+        Also checks that no leg has zero length.
+
+        Returns
+        -------
+        int
+            Number of quasistatic steps (an upper bound when an ``until`` block
+            converges before ``max_cycles``).
+
+        Raises
+        ------
+        ValueError
+            ``(path, message)`` for a leg whose target equals its starting density.
+        """
+        steps, length = 0, box_length
+        for k, item in enumerate(self.items):
+            repeats = item.get("repeat") or item.get("until", {}).get("max_cycles", 1)
+            for r in range(repeats):
+                for j, leg in enumerate(self.legs_of(item)):
+                    target = self.grid.length_at_density(leg["to"])
+                    if abs(self.grid.index(target) - self.grid.index(length)) < SNAP:
+                        path = f"schedule[{k}]" + (f".legs[{j}]" if "legs" in item else "")
+                        if r == 0 or len(self.legs_of(item)) == 1:
+                            raise ValueError(
+                                path,
+                                "target equals the density the leg starts "
+                                f"from ({leg['to']}): a leg must move",
+                            )
+                    while True:
+                        length, ends = self.grid.next_length(length, target)
+                        steps += 1
+                        if ends:
+                            break
+        return steps

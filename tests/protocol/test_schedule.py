@@ -1,0 +1,97 @@
+"""Walking schedules on the density grid: exact revisits, clipped leg ends, limit cycles."""
+
+import math
+
+import pytest
+
+from openmm_rings.protocol.schedule import DensityGrid, Schedule
+
+N, L0, ALPHA = 1000, 100.0, 0.99
+
+
+def _walk(items, pressure=lambda length: 1.0 / length):
+    schedule = Schedule(items, DensityGrid(N, L0, ALPHA))
+    cursor = schedule.start()
+    steps = []
+    while not cursor.done:
+        schedule.begin_step(cursor)
+        length, ends = schedule.next_length(cursor)
+        direction = schedule.direction(cursor)
+        schedule.record_step(cursor, length, pressure(length))
+        steps.append({"L": length, "ends": ends, "cycle": cursor.cycle, "dir": direction})
+        if ends:
+            schedule.finish_leg(cursor)
+    return schedule, cursor, steps
+
+
+def test_leg_ends_exactly_on_target_and_interior_steps_on_grid():
+    schedule, cursor, steps = _walk([{"to": 0.12}])
+    assert N / steps[-1]["L"] ** 2 == pytest.approx(0.12, rel=1e-14)
+    for k, step in enumerate(steps[:-1]):
+        assert step["L"] == L0 * ALPHA ** (k + 1)
+    assert L0 * ALPHA ** len(steps) < steps[-1]["L"] <= L0 * ALPHA ** (len(steps) - 1)
+    assert cursor.done and cursor.step == len(steps)
+
+
+def test_decompression_revisits_compression_densities_exactly():
+    _, _, steps = _walk([{"to": 0.12}, {"to": 0.1}])
+    compression = {s["L"] for s in steps if s["dir"] == 1 and not s["ends"]}
+    decompression = {s["L"] for s in steps if s["dir"] == -1 and not s["ends"]}
+    assert decompression and decompression <= compression
+
+
+def test_cycles_count_compression_legs():
+    _, cursor, steps = _walk([{"to": 0.12}, {"repeat": 3, "legs": [{"to": 0.11}, {"to": 0.12}]}])
+    assert cursor.cycle == 4
+    assert [s["cycle"] for s in steps if s["ends"]] == [1, 1, 2, 2, 3, 3, 4]
+
+
+def test_count_steps_matches_the_walk():
+    items = [{"to": 0.12}, {"repeat": 2, "legs": [{"to": 0.105}, {"to": 0.12}]}]
+    schedule, cursor, steps = _walk(items)
+    assert schedule.count_steps(L0) == len(steps) == cursor.step
+
+
+def test_until_block_stops_at_limit_cycle():
+    items = [
+        {
+            "until": {"probes": [0.11], "tolerance": 1e-6, "max_cycles": 10},
+            "legs": [{"to": 0.12}, {"to": 0.105}],
+        }
+    ]
+    _, cursor, steps = _walk(items)
+    # P depends on L only, so cycle 2 repeats cycle 1 exactly (the first one starts at rho_0).
+    assert cursor.converged_cycles == {"0": 2}
+    assert sum(s["ends"] for s in steps) == 4
+
+
+def test_until_block_gives_up_at_max_cycles():
+    counter = iter(range(10**6))
+    items = [
+        {
+            "until": {"probes": [0.11], "tolerance": 1e-6, "max_cycles": 3},
+            "legs": [{"to": 0.12}, {"to": 0.105}],
+        }
+    ]
+    _, cursor, steps = _walk(items, pressure=lambda length: float(next(counter)))
+    assert cursor.converged_cycles == {"0": -1}
+    assert sum(s["ends"] for s in steps) == 6
+
+
+def test_zero_length_leg_is_rejected():
+    schedule = Schedule([{"to": 0.12}, {"to": 0.12}], DensityGrid(N, L0, ALPHA))
+    with pytest.raises(ValueError) as info:
+        schedule.count_steps(L0)
+    assert info.value.args[0] == "schedule[1]"
+    start = Schedule([{"to": N / L0**2}], DensityGrid(N, L0, ALPHA))
+    with pytest.raises(ValueError):
+        start.count_steps(L0)
+
+
+def test_grid_index_and_nearest_index():
+    grid = DensityGrid(N, L0, ALPHA)
+    assert grid.grid_index(L0 * ALPHA**7) == 7
+    assert grid.grid_index(L0 * ALPHA**7.5) is None
+    rho = N / (L0 * ALPHA**12.2) ** 2
+    assert grid.nearest_index(rho) == 12
+    assert math.isclose(grid.length_at_density(N / 50.0**2), 50.0)
