@@ -5,7 +5,7 @@ Observables of the minimized state are computed separately (:mod:`.observe`).
 
 import numpy as np
 
-from openmm_rings.analysis import ring_centers
+from openmm_rings.analysis import unwrap_rings
 from openmm_rings.geometry import wrap
 
 
@@ -34,8 +34,11 @@ def rescale(positions, ring_index, box_length, new_box_length, remap="affine"):
     if remap == "affine":
         xy = alpha * xy
     elif remap == "centers":
-        centers = ring_centers(xy, ring_index, box_length)
-        xy = xy + (alpha - 1.0) * centers[ring_index]
+        whole = unwrap_rings(xy, ring_index, box_length)
+        centers = np.zeros((ring_index.max() + 1, 2))
+        np.add.at(centers, ring_index, whole)
+        centers /= np.bincount(ring_index)[:, None]
+        xy = whole + (alpha - 1.0) * centers[ring_index]
     else:
         raise ValueError(f"remap must be 'affine' or 'centers', got {remap!r}")
     out = np.zeros((len(xy), 3))
