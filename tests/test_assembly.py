@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from openmm_rings import Assembly, ParameterError
-from openmm_rings.analysis.shape import asphericity
+from openmm_rings.analysis import asphericity
 from openmm_rings.assembly import DEFAULT_PACKING_FRACTION
 from openmm_rings.geometry import circumradius, minimum_image
 from openmm_rings.reference import pair_terms

@@ -1,1 +1,96 @@
-"""Structure and mechanics analysis of ring assemblies (SPEC sections 5-7)."""
+"""Structure and mechanics analysis of ring assemblies (SPEC sections 5-7).
+
+Everything works on in-memory numpy arrays in reduced units: monomer positions
+(N, 2) or (N, 3) with z = 0, the ring of each monomer (rings numbered 0 .. n_rings - 1,
+monomers of a ring consecutive and bonded in order), and the side L of the square
+periodic box. Classes follow construct -> ``compute(...)`` (returns self) -> read
+properties; a property read before ``compute`` raises :class:`NotComputedError`.
+
+Modules: :mod:`.shape` (gyration tensor, asphericity, areas), :mod:`.contacts`
+(contact network, Z), :mod:`.voronoi` (monomer Voronoi, defects), :mod:`.strobe`
+(frame-to-frame comparisons), :mod:`.nonaffine` (D2min),
+:mod:`.branches` (per-step curves: B, rho_J, rho_b, hysteresis), :mod:`.stress`
+(monomer pressure).
+"""
+
+from ._common import NotComputedError
+from .branches import (
+    COMPRESSION,
+    DECOMPRESSION,
+    JAMMING_PRESSURE,
+    Branch,
+    buckling_density,
+    bulk_modulus,
+    hysteresis,
+    jamming_density,
+    loop_area,
+    split_branches,
+    unjamming_density,
+    z_at_jamming,
+)
+from .contacts import WCA_CUTOFF, contact_numbers, mean_contact_number, ring_contacts
+from .nonaffine import d2min
+from .shape import (
+    RingShape,
+    asphericity,
+    asphericity_susceptibility,
+    gyration_tensors,
+    packing_fraction,
+    principal_directions,
+    radius_of_gyration,
+    ring_areas,
+    ring_centers,
+    unwrap_rings,
+)
+from .stress import monomer_pressure, monomer_pressure_difference
+from .strobe import (
+    StroboscopicSeries,
+    asphericity_change,
+    bond_length_fluctuation,
+    broken_bond_fraction,
+    mean_squared_displacement,
+    orientation_change,
+)
+from .voronoi import DEFECT_COLORS, GridVoronoi, MonomerVoronoi
+
+__all__ = [
+    "COMPRESSION",
+    "DECOMPRESSION",
+    "DEFECT_COLORS",
+    "JAMMING_PRESSURE",
+    "WCA_CUTOFF",
+    "Branch",
+    "GridVoronoi",
+    "MonomerVoronoi",
+    "NotComputedError",
+    "RingShape",
+    "StroboscopicSeries",
+    "asphericity",
+    "asphericity_change",
+    "asphericity_susceptibility",
+    "bond_length_fluctuation",
+    "broken_bond_fraction",
+    "buckling_density",
+    "bulk_modulus",
+    "contact_numbers",
+    "d2min",
+    "gyration_tensors",
+    "hysteresis",
+    "jamming_density",
+    "loop_area",
+    "mean_contact_number",
+    "mean_squared_displacement",
+    "monomer_pressure",
+    "monomer_pressure_difference",
+    "orientation_change",
+    "packing_fraction",
+    "principal_directions",
+    "radius_of_gyration",
+    "ring_areas",
+    "ring_centers",
+    "ring_contacts",
+    "split_branches",
+    "unjamming_density",
+    "unwrap_rings",
+    "z_at_jamming",
+]

@@ -1,0 +1,287 @@
+"""Per-step observables along a run: branches, bulk modulus, jamming, buckling, hysteresis.
+
+A run is a sequence of quasistatic steps with density rho (monomers / L^2) and
+observables such as the pressure P (reduced units). A branch is a stretch of steps of
+one direction: compression (rho increasing, ``direction = +1``) or decompression
+(rho decreasing, ``direction = -1``). The per-branch functions take the arrays of one
+branch, as cut by :func:`split_branches`, and check that rho is strictly monotonic in
+the expected direction.
+"""
+
+from itertools import pairwise
+from typing import NamedTuple
+
+import numpy as np
+
+JAMMING_PRESSURE = 1e-6
+"""Default P_J: a state is jammed when its pressure exceeds this (reduced units)."""
+
+COMPRESSION = 1
+"""Direction of a compression branch (rho increasing)."""
+DECOMPRESSION = -1
+"""Direction of a decompression branch (rho decreasing)."""
+
+
+class Branch(NamedTuple):
+    """One monotonic stretch of a run."""
+
+    indices: slice
+    """Samples of the branch; consecutive branches share their turning sample."""
+    direction: int
+    """+1 for compression (rho increasing), -1 for decompression."""
+
+
+def _series(name, values, size=None):
+    array = np.asarray(values, dtype=np.float64)
+    if array.ndim != 1:
+        raise ValueError(f"{name} must be one-dimensional, got shape {array.shape}")
+    if size is not None and array.shape[0] != size:
+        raise ValueError(f"{name} has {array.shape[0]} samples, rho has {size}")
+    return array
+
+
+def _branch(rho, direction=None):
+    """Validate rho of one branch: 1-D, at least two samples, strictly monotonic."""
+    rho = _series("rho", rho)
+    steps = np.diff(rho)
+    if rho.shape[0] < 2 or not (np.all(steps > 0) or np.all(steps < 0)):
+        raise ValueError("rho must be one branch: two or more strictly monotonic densities")
+    found = COMPRESSION if steps[0] > 0 else DECOMPRESSION
+    if direction is not None and found != direction:
+        kind = "compression" if direction == COMPRESSION else "decompression"
+        raise ValueError(f"rho must be a {kind} branch")
+    return rho
+
+
+def split_branches(rho):
+    """Cut a run into monotonic branches at its turning points.
+
+    Parameters
+    ----------
+    rho : array_like, shape (n_steps,)
+        Density of each step, in run order.
+
+    Returns
+    -------
+    list of Branch
+        In run order. A turning sample ends one branch and starts the next. A step
+        that repeats a density joins the branch it lies in (so such a branch is not
+        strictly monotonic). Empty when rho never changes.
+    """
+    rho = _series("rho", rho)
+    signs = np.sign(np.diff(rho)).astype(np.int64)
+    moving = np.flatnonzero(signs)
+    if moving.size == 0:
+        return []
+    # A repeated density takes the direction of the last move before it.
+    last_move = np.maximum.accumulate(np.where(signs != 0, np.arange(signs.size), -1))
+    directions = signs[np.where(last_move < 0, moving[0], last_move)]
+    turns = np.flatnonzero(directions[1:] != directions[:-1]) + 1
+    bounds = np.concatenate(([0], turns, [signs.size]))
+    return [
+        Branch(slice(int(start), int(stop) + 1), int(directions[start]))
+        for start, stop in pairwise(bounds)
+    ]
+
+
+def bulk_modulus(rho, pressure):
+    """Bulk modulus B = rho dP/drho along one branch.
+
+    dP/drho is taken with ``np.gradient`` on the branch's own (non-uniform) densities:
+    second-order central differences inside, second-order one-sided at the two ends
+    (first order for a two-sample branch). It is exact where P is quadratic in rho
+    over the three samples used.
+
+    Parameters
+    ----------
+    rho : array_like, shape (n,)
+        Densities of one branch, strictly monotonic.
+    pressure : array_like, shape (n,)
+        Pressure at each density (reduced units).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        B (reduced pressure units).
+    """
+    rho = _branch(rho)
+    pressure = _series("pressure", pressure, rho.shape[0])
+    order = 2 if rho.shape[0] >= 3 else 1
+    return rho * np.gradient(pressure, rho, edge_order=order)
+
+
+def _first(mask):
+    hits = np.flatnonzero(mask)
+    return int(hits[0]) if hits.size else None
+
+
+def jamming_density(rho, pressure, p_j=JAMMING_PRESSURE):
+    """Jamming density rho_J: the first density of a compression branch with P > P_J.
+
+    Parameters
+    ----------
+    rho : array_like, shape (n,)
+        Densities of one compression branch, strictly increasing.
+    pressure : array_like, shape (n,)
+        Pressure at each density (reduced units).
+    p_j : float
+        Jamming threshold P_J (reduced units).
+
+    Returns
+    -------
+    float
+        rho_J; NaN if P never exceeds P_J. A branch that starts jammed returns its
+        first density, which then marks no transition.
+    """
+    rho = _branch(rho, COMPRESSION)
+    index = _first(_series("pressure", pressure, rho.shape[0]) > p_j)
+    return float("nan") if index is None else float(rho[index])
+
+
+def unjamming_density(rho, pressure, p_j=JAMMING_PRESSURE):
+    """Unjamming density: the first density of a decompression branch with P <= P_J.
+
+    Along decompression rho decreases; this is the first state (highest density) at
+    which P no longer exceeds P_J, the mirror of :func:`jamming_density`. The last
+    jammed state is the sample before it.
+
+    Parameters
+    ----------
+    rho : array_like, shape (n,)
+        Densities of one decompression branch, strictly decreasing.
+    pressure : array_like, shape (n,)
+        Pressure at each density (reduced units).
+    p_j : float
+        Jamming threshold P_J (reduced units).
+
+    Returns
+    -------
+    float
+        The unjamming density; NaN if P stays above P_J. A branch that starts
+        unjammed returns its first density.
+    """
+    rho = _branch(rho, DECOMPRESSION)
+    index = _first(_series("pressure", pressure, rho.shape[0]) <= p_j)
+    return float("nan") if index is None else float(rho[index])
+
+
+def z_at_jamming(rho, pressure, contact_number, p_j=JAMMING_PRESSURE):
+    """Z_J: the mean contact number at the jamming density of a compression branch.
+
+    Parameters
+    ----------
+    rho, pressure : array_like, shape (n,)
+        As for :func:`jamming_density`.
+    contact_number : array_like, shape (n,)
+        Z at each density.
+    p_j : float
+        Jamming threshold P_J (reduced units).
+
+    Returns
+    -------
+    float
+        Z at the first sample with P > P_J; NaN if there is none.
+    """
+    rho = _branch(rho, COMPRESSION)
+    index = _first(_series("pressure", pressure, rho.shape[0]) > p_j)
+    contact_number = _series("contact_number", contact_number, rho.shape[0])
+    return float("nan") if index is None else float(contact_number[index])
+
+
+def buckling_density(rho, chi_a, rho_j=None):
+    """Buckling density rho_b: the density of the chi_a peak on a compression branch.
+
+    Parameters
+    ----------
+    rho : array_like, shape (n,)
+        Densities of one compression branch, strictly increasing.
+    chi_a : array_like, shape (n,)
+        Asphericity susceptibility at each density; NaN samples (e.g. <a> = 0) are
+        ignored.
+    rho_j : float, optional
+        Jamming density; if given, only densities rho > rho_j are searched (NaN
+        rho_j, a branch that never jams, leaves nothing to search).
+
+    Returns
+    -------
+    float
+        The density of the largest chi_a sample (no interpolation between samples);
+        NaN if no finite chi_a is left to search.
+    """
+    rho = _branch(rho, COMPRESSION)
+    chi_a = _series("chi_a", chi_a, rho.shape[0])
+    searched = np.isfinite(chi_a)
+    if rho_j is not None:
+        searched &= rho > rho_j
+    if not np.any(searched):
+        return float("nan")
+    candidates = np.flatnonzero(searched)
+    return float(rho[candidates[np.argmax(chi_a[candidates])]])
+
+
+def hysteresis(rho_c, pressure_c, rho_d, pressure_d, rtol=1e-9):
+    """Pressure difference dP = P_decompression - P_compression on shared densities.
+
+    Decompression with alpha_2 = 1 / alpha_1 revisits the compression densities up
+    to rounding, so densities of the two branches are matched when they agree to a
+    relative tolerance ``rtol``. Only if no density matches is P_d interpolated
+    linearly onto the compression densities inside the range both branches cover.
+
+    Parameters
+    ----------
+    rho_c, pressure_c : array_like, shape (n_c,)
+        Compression branch, rho strictly increasing.
+    rho_d, pressure_d : array_like, shape (n_d,)
+        Decompression branch, rho strictly decreasing.
+    rtol : float
+        Relative tolerance for two densities to be the same.
+
+    Returns
+    -------
+    density : ndarray, shape (n,)
+        The shared densities (compression values), increasing.
+    delta_pressure : ndarray, shape (n,)
+        P_d - P_c at those densities (reduced units); negative where compression
+        pressure is higher.
+    """
+    rho_c = _branch(rho_c, COMPRESSION)
+    pressure_c = _series("pressure_c", pressure_c, rho_c.shape[0])
+    rho_d = _branch(rho_d, DECOMPRESSION)[::-1]
+    pressure_d = _series("pressure_d", pressure_d, rho_d.shape[0])[::-1]
+    above = np.clip(np.searchsorted(rho_d, rho_c), 1, rho_d.shape[0] - 1)
+    nearest = np.where(
+        np.abs(rho_d[above - 1] - rho_c) <= np.abs(rho_d[above] - rho_c), above - 1, above
+    )
+    matched = np.abs(rho_d[nearest] - rho_c) <= rtol * np.abs(rho_c)
+    if np.any(matched):
+        return rho_c[matched], pressure_d[nearest[matched]] - pressure_c[matched]
+    inside = (rho_c >= rho_d[0]) & (rho_c <= rho_d[-1])
+    density = rho_c[inside]
+    return density, np.interp(density, rho_d, pressure_d) - pressure_c[inside]
+
+
+def loop_area(rho, pressure):
+    """Closed integral of P drho around a cycle (trapezoid rule).
+
+    The samples are taken in run order and the loop is closed from the last sample
+    back to the first. A cycle run as compression then decompression with the
+    compression pressure above the decompression one (clockwise in the (rho, P)
+    plane) gives a positive area: integral of (P_c - P_d) drho.
+
+    Parameters
+    ----------
+    rho : array_like, shape (n,)
+        Densities around the cycle, in run order.
+    pressure : array_like, shape (n,)
+        Pressure at each sample (reduced units).
+
+    Returns
+    -------
+    float
+        The loop area (reduced pressure times density).
+    """
+    rho = _series("rho", rho)
+    pressure = _series("pressure", pressure, rho.shape[0])
+    closed_rho = np.append(rho, rho[0])
+    closed_p = np.append(pressure, pressure[0])
+    return float(np.sum(0.5 * (closed_p[1:] + closed_p[:-1]) * np.diff(closed_rho)))
