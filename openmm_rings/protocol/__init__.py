@@ -1,5 +1,6 @@
 """Protocols: YAML schema, schedule walking, and the runner that writes a run directory."""
 
+from openmm_rings.protocol.runner import Run, build_assembly, load_protocol
 from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
 from openmm_rings.protocol.schema import resolve
 from openmm_rings.protocol.step import quasistatic_step, rescale
@@ -7,7 +8,10 @@ from openmm_rings.protocol.step import quasistatic_step, rescale
 __all__ = [
     "Cursor",
     "DensityGrid",
+    "Run",
     "Schedule",
+    "build_assembly",
+    "load_protocol",
     "quasistatic_step",
     "rescale",
     "resolve",

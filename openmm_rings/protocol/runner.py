@@ -27,7 +27,8 @@ from openmm_rings import io
 from openmm_rings.assembly import Assembly
 from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
-from openmm_rings.minimize import Minimizer, validate_options
+from openmm_rings.minimize import Minimizer
+from openmm_rings.protocol.minimizer_options import validate_options
 from openmm_rings.population import RingPopulation
 from openmm_rings.protocol.observe import COLUMNS, state_observables
 from openmm_rings.protocol.progress import Progress
@@ -267,7 +268,11 @@ class Run:
             "unconverged": int(not result.converged),
             "observables": io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS),
             "trajectory": io.TrajectoryWriter(
-                self.directory / TRAJECTORY_FILE, assembly.n_monomers, extra=FRAME_VARIABLES
+                self.directory / TRAJECTORY_FILE,
+                assembly.n_monomers,
+                extra=FRAME_VARIABLES,
+                title=self.protocol["name"],
+                precise=self.protocol["output"]["precise_frames"],
             ),
         }
         row = self._row(cursor, 0, 0, result)

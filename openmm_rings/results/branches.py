@@ -1,0 +1,157 @@
+"""Tables of a run's branches and cycles, from its observables (SPEC section 5).
+
+A branch is one leg of the schedule: all its steps share a direction. Its first
+sample is the state the leg starts from (the previous leg's last step), so
+consecutive branches share their turning sample. A cycle is one compression and the
+decompression after it (the ``cycle`` column).
+"""
+
+import numpy as np
+
+from openmm_rings.analysis import (
+    JAMMING_PRESSURE,
+    buckling_density,
+    bulk_modulus,
+    hysteresis,
+    jamming_density,
+    loop_area,
+    unjamming_density,
+    z_at_jamming,
+)
+
+BRANCH_COLUMNS = (
+    "branch",
+    "cycle",
+    "direction",
+    "rho_start",
+    "rho_end",
+    "steps",
+    "rho_J",
+    "Z_J",
+    "rho_unjam",
+    "rho_b",
+    "B_max",
+    "P_max",
+    "unconverged",
+)
+CYCLE_COLUMNS = (
+    "cycle",
+    "rho_min",
+    "rho_max",
+    "rho_J",
+    "Z_J",
+    "rho_b",
+    "rho_unjam",
+    "loop_area",
+    "dP_min",
+    "rho_at_dP_min",
+)
+
+
+def branches(observables):
+    """Index arrays of each leg of a run, with the leg's starting sample prepended.
+
+    Parameters
+    ----------
+    observables : dict of ndarray
+        Columns of ``observables.csv`` (``step`` order).
+
+    Returns
+    -------
+    list of (ndarray of int, int, int)
+        ``(rows, direction, cycle)`` per leg, in run order.
+    """
+    leg, direction = observables["leg"], observables["direction"]
+    out = []
+    moving = np.flatnonzero(direction != 0)
+    for value in np.unique(leg[moving]):
+        rows = np.flatnonzero((leg == value) & (direction != 0))
+        rows = np.concatenate([[rows[0] - 1], rows]) if rows[0] > 0 else rows
+        out.append((rows, int(direction[rows[-1]]), int(observables["cycle"][rows[-1]])))
+    return out
+
+
+def branch_table(observables, p_j=JAMMING_PRESSURE):
+    """One row per branch: jamming, unjamming and buckling densities, Z_J, peak B.
+
+    Parameters
+    ----------
+    observables : dict of ndarray
+    p_j : float
+        Jamming threshold on P (reduced units).
+
+    Returns
+    -------
+    list of dict
+        Keys :data:`BRANCH_COLUMNS`; quantities that do not apply to the branch's
+        direction are NaN.
+    """
+    rows = []
+    for k, (idx, direction, cycle) in enumerate(branches(observables)):
+        rho, pressure = observables["rho"][idx], observables["P"][idx]
+        row = dict.fromkeys(BRANCH_COLUMNS, float("nan"))
+        row.update(
+            branch=k,
+            cycle=cycle,
+            direction=direction,
+            rho_start=float(rho[0]),
+            rho_end=float(rho[-1]),
+            steps=len(idx) - 1,
+            P_max=float(pressure.max()),
+            unconverged=int(np.sum(~observables["converged"][idx[1:]])),
+        )
+        if len(idx) >= 2:
+            row["B_max"] = float(np.max(bulk_modulus(rho, pressure)))
+            if direction == 1:
+                row["rho_J"] = jamming_density(rho, pressure, p_j)
+                row["Z_J"] = z_at_jamming(rho, pressure, observables["Z"][idx], p_j)
+                rho_j = row["rho_J"] if np.isfinite(row["rho_J"]) else None
+                row["rho_b"] = buckling_density(rho, observables["chi_a"][idx], rho_j)
+            else:
+                row["rho_unjam"] = unjamming_density(rho, pressure, p_j)
+        rows.append(row)
+    return rows
+
+
+def cycle_table(observables, p_j=JAMMING_PRESSURE):
+    """One row per complete cycle (a compression branch followed by a decompression).
+
+    Returns
+    -------
+    list of dict
+        Keys :data:`CYCLE_COLUMNS`: densities of the compression branch, unjamming
+        density of the decompression, the loop area (closed integral of P drho,
+        positive when compression pressure is higher) and the minimum of
+        dP = P_decompression - P_compression on the shared densities.
+    """
+    legs = branches(observables)
+    table = branch_table(observables, p_j)
+    rows = []
+    for k in range(len(legs) - 1):
+        (up, d_up, cycle), (down, d_down, _) = legs[k], legs[k + 1]
+        if d_up != 1 or d_down != -1:
+            continue
+        rho = np.concatenate([observables["rho"][up], observables["rho"][down[1:]]])
+        pressure = np.concatenate([observables["P"][up], observables["P"][down[1:]]])
+        shared, dp = hysteresis(
+            observables["rho"][up],
+            observables["P"][up],
+            observables["rho"][down],
+            observables["P"][down],
+        )
+        at = int(np.argmin(dp)) if len(dp) else None
+        rows.append(
+            {
+                "cycle": cycle,
+                "rho_min": float(min(rho)),
+                "rho_max": float(max(rho)),
+                "rho_J": table[k]["rho_J"],
+                "Z_J": table[k]["Z_J"],
+                "rho_b": table[k]["rho_b"],
+                "rho_unjam": table[k + 1]["rho_unjam"],
+                "loop_area": loop_area(rho, pressure),
+                "dP_min": float(dp[at]) if at is not None else float("nan"),
+                "rho_at_dP_min": float(shared[at]) if at is not None else float("nan"),
+            }
+        )
+    return rows

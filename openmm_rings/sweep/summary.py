@@ -1,0 +1,82 @@
+"""The sweep summary: one row per run with its parameters, status and headline results."""
+
+import csv
+import fcntl
+import json
+from pathlib import Path
+
+import numpy as np
+
+from openmm_rings.io import read_observables
+from openmm_rings.protocol.runner import OBSERVABLES_FILE, STATUS_FILE
+from openmm_rings.results.branches import cycle_table
+
+SUMMARY_FILE = "summary.csv"
+STATUSES = ("done", "running", "failed", "pending")
+
+
+def run_status(directory):
+    """``done``, ``failed``, ``running`` (in progress or resumable) or ``pending``."""
+    status_file = Path(directory) / STATUS_FILE
+    if not status_file.exists():
+        return "running" if _locked(directory) else "pending"
+    return json.loads(status_file.read_text())["status"]
+
+
+def _locked(directory):
+    lock = Path(directory) / ".lock"
+    if not lock.exists():
+        return False
+    with open(lock) as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(handle, fcntl.LOCK_UN)
+    return False
+
+
+def headline(directory):
+    """Headline results of one run directory.
+
+    Returns
+    -------
+    dict
+        ``steps``, ``wall_s`` (summed minimization wall time), ``rho_J``, ``Z_J``,
+        ``rho_b`` (';'-joined, one per cycle) and ``loop_area`` of the last complete
+        cycle; empty strings where the run has no data yet.
+    """
+    path = Path(directory) / OBSERVABLES_FILE
+    out = {"steps": "", "wall_s": "", "rho_J": "", "Z_J": "", "rho_b": "", "loop_area": ""}
+    if not path.exists():
+        return out
+    observables = read_observables(path)
+    if len(observables["step"]) == 0:
+        return out
+    cycles = cycle_table(observables)
+    out.update(steps=int(observables["step"][-1]), wall_s=float(np.sum(observables["wall_s"])))
+    for key in ("rho_J", "Z_J", "rho_b"):
+        out[key] = ";".join(f"{row[key]:.6g}" for row in cycles)
+    if cycles:
+        out["loop_area"] = cycles[-1]["loop_area"]
+    return out
+
+
+def write_summary(sweep, directory):
+    """Write ``summary.csv`` for a sweep directory and return its rows."""
+    directory = Path(directory)
+    rows = []
+    for run in sweep.runs:
+        row = {
+            "run": run.name,
+            **{k: v for k, v in run.parameters.items()},
+            "status": run_status(directory / run.name),
+        }
+        row.update(headline(directory / run.name))
+        rows.append(row)
+    columns = list(rows[0]) if rows else ["run", "status"]
+    with open(directory / SUMMARY_FILE, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns)
+        writer.writeheader()
+        writer.writerows(rows)
+    return rows

@@ -1,0 +1,174 @@
+"""The protocol runner end to end: outputs, resume after SIGKILL, bad input."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import mdtraj
+import numpy as np
+import pytest
+import yaml
+
+from openmm_rings.cli import main
+from openmm_rings.io import read_frames, read_observables
+from openmm_rings.protocol import Run, load_protocol
+from openmm_rings.protocol.observe import COLUMNS
+
+COMPARED = [c for c in COLUMNS if c != "wall_s"]
+
+
+@pytest.fixture
+def finished_run(tiny_protocol, tmp_path):
+    out = tmp_path / "run"
+    assert main(["run", str(tiny_protocol), "--out", str(out)]) == 0
+    return out
+
+
+def test_run_directory_contents(finished_run, tiny_protocol):
+    obs = read_observables(finished_run / "observables.csv")
+    status = json.loads((finished_run / "status.json").read_text())
+    assert status["status"] == "done" and status["unconverged_steps"] == 0
+    assert list(obs) == list(COLUMNS)
+    assert np.array_equal(obs["step"], np.arange(status["steps"] + 1))
+    assert obs["converged"].all() and (obs["fnorm"] < 1e-7).all()
+    stored = yaml.safe_load((finished_run / "protocol.yaml").read_text())
+    assert stored == load_protocol(tiny_protocol)
+    assert stored["step"]["minimizer"]["method"] == "fire"
+    # Legs end exactly on their targets; cycles count compressions.
+    turning = obs["rho"][np.flatnonzero(np.diff(obs["leg"]) != 0)]
+    np.testing.assert_allclose(turning, [0.6, 0.5, 0.6, 0.5], rtol=1e-12)
+    assert obs["rho"][-1] == pytest.approx(0.6, rel=1e-12)
+    assert obs["cycle"].max() == 3
+
+
+def test_trajectory_opens_with_mdtraj_and_matches_observables(finished_run):
+    traj = mdtraj.load(str(finished_run / "trajectory.nc"), top=str(finished_run / "topology.psf"))
+    frames = read_frames(finished_run / "trajectory.nc")
+    obs = read_observables(finished_run / "observables.csv")
+    assert traj.n_atoms == 48 and traj.topology.n_bonds == 48 and traj.topology.n_residues == 4
+    assert traj.n_frames == len(frames["step"])
+    steps = frames["step"]
+    assert steps[0] == 0 and steps[-1] == obs["step"][-1]
+    ends = obs["step"][np.flatnonzero(np.diff(obs["leg"]) != 0)]
+    assert set(ends) <= set(steps)
+    assert {s for s in obs["step"] if s % 5 == 0} <= set(steps)
+    np.testing.assert_allclose(frames["density"], obs["rho"][steps], rtol=1e-15)
+    np.testing.assert_allclose(traj.unitcell_lengths[:, 0], obs["L"][steps], rtol=1e-6)
+    np.testing.assert_allclose(traj.xyz, frames["positions"], atol=1e-5 * obs["L"].max())
+    assert np.all(frames["positions"][:, :, 2] == 0.0)
+
+
+def test_pressure_is_tiny_before_jamming_and_rises_after(finished_run):
+    """Before jamming P is the residue of |F| < 1e-7 (~ ftol b / L^2 here), then it rises."""
+    obs = read_observables(finished_run / "observables.csv")
+    first = obs["leg"] == 0
+    jammed = obs["P"] > 1e-6
+    assert jammed[first].any() and not jammed[first][0]
+    onset = np.argmax(jammed & first)
+    assert np.all(np.abs(obs["P"][:onset]) < 1e-7)
+    assert np.all(np.diff(obs["P"][onset : np.flatnonzero(first)[-1] + 1]) > 0)
+
+
+def test_sigkill_and_resume_gives_identical_observables(tiny_protocol, tmp_path, finished_run):
+    out = tmp_path / "killed"
+    command = [
+        sys.executable,
+        "-m",
+        "openmm_rings.cli",
+        "run",
+        str(tiny_protocol),
+        "--out",
+        str(out),
+    ]
+    process = subprocess.Popen(command, stderr=subprocess.DEVNULL)
+    table = out / "observables.csv"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if table.exists() and table.read_text().count("\n") > 20:
+            break
+        time.sleep(0.02)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    killed_rows = table.read_text().count("\n") - 1
+    assert 0 < killed_rows < 54
+    assert subprocess.run(command + ["--resume"], stderr=subprocess.DEVNULL).returncode == 0
+    resumed = read_observables(table)
+    reference = read_observables(finished_run / "observables.csv")
+    for column in COMPARED:
+        np.testing.assert_array_equal(resumed[column], reference[column], err_msg=column)
+    a, b = read_frames(out / "trajectory.nc"), read_frames(finished_run / "trajectory.nc")
+    assert set(a) == set(b)
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+def test_resume_of_a_finished_run_does_nothing(finished_run, tiny_protocol, capsys):
+    before = (finished_run / "observables.csv").read_bytes()
+    assert main(["run", str(tiny_protocol), "--out", str(finished_run), "--resume"]) == 0
+    assert "already complete" in capsys.readouterr().out
+    assert (finished_run / "observables.csv").read_bytes() == before
+
+
+def _bad(tmp_path, text):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("edit", "field"),
+    [
+        (lambda t: t.replace("alpha: 0.99", "alpha: 1.5"), "step.alpha"),
+        (lambda t: t.replace("alpha: 0.99", "alpha: fast"), "step.alpha"),
+        (lambda t: t.replace("name: tiny", "name: tiny\ncolour: red"), "colour"),
+        (lambda t: t.replace("- to: 0.60", "- to: 0.60\n  - to: 0.60"), "schedule[1]"),
+        (lambda t: t.replace("mean_monomers: 12", "mean_monomers: 4"), "system.mean_monomers"),
+        (lambda t: t.replace("n_rings: 4", "n_rings: four"), "system.n_rings"),
+        (
+            lambda t: t.replace(
+                "platform: Reference", "platform: Reference, minimizer: {method: bfgs}"
+            ),
+            "step.minimizer.method",
+        ),
+        (
+            lambda t: t.replace(
+                "platform: Reference", "platform: Reference, minimizer: {dt_mx: 1.0}"
+            ),
+            "step.minimizer.dt_mx",
+        ),
+        (lambda t: t.replace("initial: {", "initial: {density: 5.0, "), "initial.density"),
+    ],
+)
+def test_bad_input_exits_2_naming_the_field_and_writes_nothing(
+    tiny_protocol, tmp_path, capsys, edit, field
+):
+    bad = _bad(tmp_path, edit(tiny_protocol.read_text()))
+    out = tmp_path / "never"
+    assert main(["run", str(bad), "--out", str(out)]) == 2
+    assert field in capsys.readouterr().err
+    assert not out.exists()
+    assert main(["validate", str(bad)]) == 2
+
+
+def test_existing_directory_needs_resume(finished_run, tiny_protocol, capsys):
+    assert main(["run", str(tiny_protocol), "--out", str(finished_run)]) == 2
+    assert "--resume" in capsys.readouterr().err
+
+
+def test_resume_with_another_protocol_is_refused(finished_run, tiny_protocol, tmp_path, capsys):
+    other = _bad(tmp_path, tiny_protocol.read_text().replace("to: 0.5}", "to: 0.52}"))
+    assert main(["run", str(other), "--out", str(finished_run), "--resume"]) == 2
+    assert "differs" in capsys.readouterr().err
+
+
+def test_validate_reports_steps(tiny_protocol, capsys):
+    assert main(["validate", str(tiny_protocol)]) == 0
+    assert "at most 53 steps" in capsys.readouterr().out
+
+
+def test_run_object_counts_steps(tiny_protocol, tmp_path):
+    run = Run(load_protocol(tiny_protocol), tmp_path / "x")
+    assert run.total_steps == 53 and not (tmp_path / "x").exists()
