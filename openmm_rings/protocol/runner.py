@@ -28,8 +28,8 @@ from openmm_rings.assembly import Assembly
 from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.minimize import Minimizer
-from openmm_rings.protocol.minimizer_options import validate_options
 from openmm_rings.population import RingPopulation
+from openmm_rings.protocol.minimizer_options import validate_options
 from openmm_rings.protocol.observe import COLUMNS, state_observables
 from openmm_rings.protocol.progress import Progress
 from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
