@@ -69,6 +69,28 @@ def _run(args):
     return 0 if status["unconverged_steps"] == 0 else 3
 
 
+def _sweep(args):
+    from openmm_rings.sweep import load_sweep, make_client, run_sweep
+
+    sweep = load_sweep(args.sweep)
+    cluster = dict(sweep.cluster)
+    if args.cluster:
+        cluster["kind"] = args.cluster
+    if args.dry_run:
+        for run in sweep.runs:
+            print(f"{run.name}: {run.parameters}")
+        print(f"{len(sweep.runs)} runs")
+        return 0
+    with make_client(cluster, scheduler=args.scheduler, workers=args.workers) as client:
+        rows = run_sweep(sweep, args.out, client, platform=args.platform)
+    counts = {s: sum(r["status"] == s for r in rows) for s in ("done", "running", "failed")}
+    print(
+        f"{args.out}: {counts['done']} done, {counts['running']} unfinished, "
+        f"{counts['failed']} failed; summary in {args.out}/summary.csv"
+    )
+    return 0 if counts["done"] == len(rows) else 1
+
+
 def build_parser():
     """The argument parser of ``openmm-rings``."""
     parser = argparse.ArgumentParser(
@@ -107,6 +129,21 @@ def build_parser():
         "double-precision platform present)",
     )
     run.set_defaults(handler=_run)
+
+    sweep = commands.add_parser("sweep", help="run a sweep of protocols on Dask")
+    sweep.add_argument("sweep", help="sweep YAML file")
+    sweep.add_argument("--out", required=True, help="sweep directory (one run directory each)")
+    where = sweep.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", help="address of a running Dask scheduler")
+    where.add_argument("--workers", type=int, help="LocalCluster workers (default: the file's)")
+    where.add_argument(
+        "--cluster",
+        choices=("local", "slurm", "pbs"),
+        help="cluster kind, overriding the file's cluster.kind",
+    )
+    sweep.add_argument("--platform", default=None, help="OpenMM platform for every run")
+    sweep.add_argument("--dry-run", action="store_true", help="list the runs, run nothing")
+    sweep.set_defaults(handler=_sweep)
     return parser
 
 

@@ -162,7 +162,7 @@ def run_name(parameters):
     for name, value in parameters.items():
         label = name.replace("system.parameter_set", "system").replace("system.seed", "seed")
         text = re.sub(r"[^A-Za-z0-9.+-]", "-", str(value))
-        parts.append(f"{re.sub(r'[^A-Za-z0-9]', '-', label)}-{text}")
+        parts.append(f"{re.sub(r'[^A-Za-z0-9_]', '-', label)}-{text}")
     return "_".join(parts)
 
 

@@ -1,0 +1,81 @@
+"""A sweep on a LocalCluster of 2 workers: completion, a killed worker, a second invocation."""
+
+import io
+import os
+import signal
+import textwrap
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from openmm_rings.io import read_observables
+from openmm_rings.protocol.observe import COLUMNS
+from openmm_rings.sweep import load_sweep, make_client, run_sweep, run_task
+
+BASE = textwrap.dedent("""\
+    name: tiny
+    system: {parameter_set: M0, n_rings: 4, mean_monomers: 12}
+    initial: {equilibration_time: 0.5}
+    step: {alpha: 0.99, platform: Reference, minimizer: {pair_list: false}}
+    schedule:
+      - to: 0.6
+      - repeat: 2
+        legs: [{to: 0.5}, {to: 0.6}]
+    output: {every: 0, checkpoint_every: 3}
+    """)
+SWEEP = "base: base.yaml\naxes: {seed: [1, 2, 3]}\ncluster: {kind: local, workers: 2}\n"
+
+
+@pytest.fixture
+def sweep(tmp_path):
+    (tmp_path / "base.yaml").write_text(BASE)
+    (tmp_path / "sweep.yaml").write_text(SWEEP)
+    return load_sweep(tmp_path / "sweep.yaml")
+
+
+def _kill_a_busy_worker(client, directory, stop):
+    """SIGKILL the worker process running some task once its run has a few rows."""
+    pids = client.run(os.getpid)
+    while not stop.is_set():
+        for worker, keys in client.processing().items():
+            for key in keys:
+                name = key.split("-", 2)[2]
+                table = directory / name / "observables.csv"
+                if table.exists() and table.read_text().count("\n") > 12:
+                    os.kill(pids[worker], signal.SIGKILL)
+                    return name
+        time.sleep(0.05)
+    return None
+
+
+def test_sweep_survives_a_killed_worker_and_reruns_as_no_op(sweep, tmp_path):
+    out = tmp_path / "out"
+    killed = {}
+    with make_client(sweep.cluster) as client:
+        stop = threading.Event()
+        killer = threading.Thread(
+            target=lambda: killed.setdefault("run", _kill_a_busy_worker(client, out, stop))
+        )
+        killer.start()
+        rows = run_sweep(sweep, out, client, stream=io.StringIO())
+        stop.set()
+        killer.join()
+        assert [r["status"] for r in rows] == ["done"] * 3
+        assert killed["run"] is not None
+        log = io.StringIO()
+        again = run_sweep(sweep, out, client, stream=log)
+    assert "3 already done, 0 to run" in log.getvalue()
+    assert [r["status"] for r in again] == ["done"] * 3
+    summary = (out / "summary.csv").read_text().splitlines()
+    assert summary[0].startswith("run,seed,status,steps,wall_s,rho_J,Z_J,rho_b,loop_area")
+    assert len(summary) == 4
+    name = killed["run"]
+    run = next(r for r in sweep.runs if r.name == name)
+    run_task(run.protocol, str(tmp_path / "reference"))
+    resumed = read_observables(out / name / "observables.csv")
+    reference = read_observables(tmp_path / "reference" / "observables.csv")
+    for column in COLUMNS:
+        if column != "wall_s":
+            np.testing.assert_array_equal(resumed[column], reference[column], err_msg=column)
