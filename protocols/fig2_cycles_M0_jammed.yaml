@@ -1,0 +1,12 @@
+# Fig. 2f: M0 cycles that never unjam, rho_m = 0.108 > rho_J, for the slower defect
+# annealing.
+# full size (1000 rings of mean 100 monomers, alpha = 0.9995, as the paper).
+name: fig2_cycles_M0_jammed
+system: {parameter_set: M0, n_rings: 1000, seed: 1}
+initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 100.0}
+step: {alpha: 0.9995, remap: affine, ftol: 1.0e-7}
+schedule:
+  - {to: 0.108}
+  - until: {probes: [0.11, 0.12, 0.13], tolerance: 1.0e-4, max_cycles: 100}
+    legs: [{to: 0.133}, {to: 0.108}]
+output: {every: 0, densities: [0.110, 0.1317], turning_points: true, checkpoint_every: 50}

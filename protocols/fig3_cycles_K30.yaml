@@ -1,0 +1,10 @@
+# Fig. 3a-e, k and Fig. 5e-h: K30 cycles between 0.090 and 0.133 until the limit cycle.
+# full size (1000 rings of mean 100 monomers, alpha = 0.9995, as the paper).
+name: fig3_cycles_K30
+system: {parameter_set: K30, n_rings: 1000, seed: 1}
+initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 100.0}
+step: {alpha: 0.9995, remap: affine, ftol: 1.0e-7}
+schedule:
+  - until: {probes: [0.1, 0.11, 0.12, 0.13], tolerance: 1.0e-4, max_cycles: 100}
+    legs: [{to: 0.133}, {to: 0.09}]
+output: {every: 0, densities: [0.104, 0.1317, 0.128, 0.123], turning_points: true, checkpoint_every: 50}
