@@ -144,6 +144,11 @@ def build_parser():
     sweep.add_argument("--platform", default=None, help="OpenMM platform for every run")
     sweep.add_argument("--dry-run", action="store_true", help="list the runs, run nothing")
     sweep.set_defaults(handler=_sweep)
+
+    from openmm_rings.results.commands import add_analyze_parser, add_render_parser
+
+    add_analyze_parser(commands)
+    add_render_parser(commands)
     return parser
 
 

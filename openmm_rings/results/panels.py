@@ -1,0 +1,529 @@
+"""Figure panels drawn from a :class:`~openmm_rings.results.run_analysis.RunAnalysis`.
+
+Each function draws one panel of the paper's figures on a given axes. A panel whose
+data the run lacks says so on the axes (:func:`.plots.unavailable`) instead of
+failing, and returns None.
+"""
+
+import numpy as np
+from matplotlib.cm import ScalarMappable
+from matplotlib.collections import LineCollection
+from matplotlib.colors import Normalize
+from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator, NullFormatter
+
+from openmm_rings.analysis import bulk_modulus
+
+from .plots import (
+    CYCLE_LABEL,
+    DP_LABEL,
+    LINE_CMAP,
+    P_LABEL,
+    RHO_LABEL,
+    ROD_CMAP,
+    draw_defect_map,
+    draw_rings,
+    draw_rods,
+    mark_density,
+    unavailable,
+)
+
+PROBE_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
+
+
+def first_compression(analysis):
+    """``(rows, branch row)`` of the first compression leg, or ``(None, None)``."""
+    run = analysis.run
+    leg = run.first_compression
+    if leg is None:
+        return None, None
+    return leg.rows, analysis.branch_rows[run.legs.index(leg)]
+
+
+def plot_compression_pressure(ax, analysis, color="C0", inset=True):
+    """P(rho) of the first compression, rho_J marked, with an inset of P against Z."""
+    rows, branch = first_compression(analysis)
+    if rows is None:
+        unavailable(ax, "no compression leg")
+        return None
+    obs = analysis.run.observables
+    ax.plot(obs["rho"][rows], obs["P"][rows], color=color, lw=1.2)
+    mark_density(ax, branch["rho_J"], label=rf"$\rho_J = {branch['rho_J']:.4g}$")
+    mark_density(ax, branch["rho_b"], label=rf"$\rho_b = {branch['rho_b']:.4g}$", style="--")
+    ax.set_xlabel(RHO_LABEL)
+    ax.set_ylabel(P_LABEL)
+    ax.set_title(analysis.label, fontsize="medium")
+    ax.legend(loc="lower right", fontsize="x-small")
+    if inset:
+        inner = ax.inset_axes([0.13, 0.5, 0.38, 0.42])
+        inner.plot(obs["Z"][rows], obs["P"][rows], ".", ms=2, color=color)
+        if np.isfinite(branch["Z_J"]):
+            inner.axvline(branch["Z_J"], color="0.3", ls=":", lw=1.0)
+            inner.text(
+                branch["Z_J"],
+                0.95,
+                rf"$Z_J={branch['Z_J']:.3f}$ ",
+                ha="right",
+                va="top",
+                fontsize="x-small",
+                transform=inner.get_xaxis_transform(),
+            )
+        inner.set_xlabel("$Z$", fontsize="small", labelpad=1)
+        inner.set_ylabel("$P$", fontsize="small", labelpad=1)
+        inner.tick_params(labelsize="x-small")
+    return ax
+
+
+def plot_compression_curve(ax, analysis, quantity, color="C0", label=None):
+    """B, <a> or chi_a against rho along the first compression, rho_b marked.
+
+    chi_a below rho_J (nearly circular rings, <a> -> 0, where chi_a is noise) is drawn
+    faint and left out of the y autoscaling.
+    """
+    rows, branch = first_compression(analysis)
+    if rows is None:
+        unavailable(ax, "no compression leg")
+        return None
+    obs = analysis.run.observables
+    rho = obs["rho"][rows]
+    if quantity == "B":
+        values = bulk_modulus(rho, obs["P"][rows])
+    else:
+        values = obs[quantity][rows]
+    if quantity == "chi_a" and np.isfinite(branch["rho_J"]):
+        first = int(np.argmax(rho >= branch["rho_J"]))
+        # add_artist leaves the data limits alone; the invisible line keeps the x range.
+        faint = Line2D(rho[: first + 1], values[: first + 1], color=color, lw=0.8, alpha=0.35)
+        ax.add_artist(faint)
+        ax.plot(rho[[0, -1]], values[[first, first]], alpha=0.0)
+        ax.plot(rho[first:], values[first:], color=color, lw=1.2, label=label)
+    else:
+        ax.plot(rho, values, color=color, lw=1.2, label=label)
+    if np.isfinite(branch["rho_b"]):
+        ax.axvline(branch["rho_b"], color=color, ls="--", lw=0.9)
+    ax.set_xlabel(RHO_LABEL)
+    return ax
+
+
+def cycle_axis(ax):
+    """Label the x axis with the cycle number and keep its ticks on integers."""
+    ax.set_xlabel(CYCLE_LABEL)
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+
+
+def plot_cycles_pressure(ax, analysis, colorbar="right"):
+    """P(rho) of every leg, coloured by cycle number (viridis: the last cycle is yellow).
+
+    ``colorbar``: ``"right"`` (a colourbar beside the axes, taking layout room),
+    ``"inset"`` (drawn just right of the axes, taking none) or None.
+    """
+    run = analysis.run
+    if not run.legs:
+        unavailable(ax, "no steps")
+        return None
+    obs = run.observables
+    cycles = [leg.cycle for leg in run.legs]
+    norm = Normalize(min(cycles), max(max(cycles), min(cycles) + 1))
+    lines = LineCollection(
+        [np.column_stack((obs["rho"][leg.rows], obs["P"][leg.rows])) for leg in run.legs],
+        array=np.asarray(cycles, dtype=float),
+        cmap="viridis",
+        norm=norm,
+        linewidths=1.0,
+    )
+    ax.add_collection(lines)
+    ax.autoscale_view()
+    for k, probe in enumerate(analysis.probes):
+        mark_density(ax, probe, color="0.6", label="probe densities" if k == 0 else None)
+    if analysis.probes:
+        ax.legend(loc="upper left", fontsize="x-small")
+    ax.set_xlabel(RHO_LABEL)
+    ax.set_ylabel(P_LABEL)
+    mappable = ScalarMappable(norm, "viridis")
+    ticks = MaxNLocator(integer=True)
+    if colorbar == "right":
+        ax.figure.colorbar(mappable, ax=ax, label=CYCLE_LABEL, fraction=0.05, pad=0.02, ticks=ticks)
+    elif colorbar == "inset":
+        cax = ax.inset_axes([1.015, 0.0, 0.03, 1.0])
+        ax.figure.colorbar(mappable, cax=cax, label=CYCLE_LABEL, ticks=ticks)
+    return lines
+
+
+def plot_probe_pressure(ax, analysis):
+    """P at each probe density against cycle: filled compression, open decompression."""
+    rows = analysis.limit_cycle_rows
+    if not rows:
+        unavailable(ax, "no leg reaches a probe density")
+        return None
+    for k, probe in enumerate(analysis.probes):
+        color = PROBE_COLORS[k % len(PROBE_COLORS)]
+        for direction, face, style in ((1, color, "-"), (-1, "white", "--")):
+            mine = [r for r in rows if r["probe"] == probe and r["direction"] == direction]
+            if not mine:
+                continue
+            ax.plot(
+                [r["cycle"] for r in mine],
+                [r["P"] for r in mine],
+                style,
+                color=color,
+                marker="o",
+                ms=3.5,
+                mfc=face,
+                lw=0.9,
+                label=rf"$\rho={probe:.4g}$ " + ("comp." if direction == 1 else "dec."),
+            )
+    cycle_axis(ax)
+    ax.set_ylabel(P_LABEL)
+    ax.legend(fontsize="xx-small", ncol=2)
+    return ax
+
+
+def defect_frames(analysis, rho=None):
+    """First and last compression frame at a defect density: ``(rho, first, last)``."""
+    run = analysis.run
+    densities = [rho] if rho is not None else analysis.defect_densities
+    for target in densities:
+        hits = run.frames_at_density(target, direction=1)
+        if hits:
+            return target, hits[0], hits[-1]
+    return None, None, None
+
+
+def plot_defect_map(ax, analysis, hit):
+    """Defect map of one ``(frame, leg)`` entry, titled with cycle, rho and N_def."""
+    if hit is None:
+        unavailable(ax, "no frame at a defect density")
+        return None
+    frame, leg = hit
+    structure = analysis.structures(frame)
+    draw_defect_map(ax, analysis.run, frame, structure)
+    info = analysis.run.frame_info(frame)
+    defects = structure.defect_content
+    ax.set_title(
+        rf"cycle {leg.cycle}, $\rho={info['rho']:.4g}$, $N_\mathrm{{def}}={defects:g}$",
+        fontsize="small",
+    )
+    return ax
+
+
+def plot_defect_series(ax, analyses, rho=None):
+    """N_def against cycle at a defect density, for one or more runs (compression)."""
+    drawn = False
+    for k, analysis in enumerate(analyses):
+        target = rho if rho is not None else (analysis.defect_densities or [None])[0]
+        rows = [
+            r
+            for r in analysis.defect_rows
+            if r["direction"] == 1
+            and target is not None
+            and abs(np.log(r["rho_target"] / target)) <= analysis.run.density_tolerance
+        ]
+        if rows:
+            ax.plot(
+                [r["cycle"] for r in rows],
+                [r["N_def"] for r in rows],
+                "o-",
+                ms=3,
+                color=f"C{k}",
+                label=rf"{analysis.label}, $\rho={target:.4g}$",
+            )
+            drawn = True
+    if not drawn:
+        unavailable(ax, "no defect series")
+        return None
+    cycle_axis(ax)
+    ax.set_ylabel(r"$N_\mathrm{def}$")
+    ax.legend(fontsize="x-small")
+    return ax
+
+
+def top_frames(analysis, last=None):
+    """Compression turning frames at the most visited maximum density, the last ``last``."""
+    run = analysis.run
+    densities = run.turning_densities(1)
+    if not densities:
+        return None, np.zeros(0, dtype=np.int64)
+    rho_t = densities[0]
+    frames = run.turning_frames(1)
+    rho = run.frames["rho"][np.searchsorted(run.frames["frame"], frames)]
+    frames = frames[np.abs(np.log(rho / rho_t)) <= run.density_tolerance]
+    return rho_t, frames if last is None else frames[-last:]
+
+
+def last_top_frame(analysis):
+    """The last compression turning frame at the main rho_t, or None."""
+    _, frames = top_frames(analysis)
+    return int(frames[-1]) if frames.size else None
+
+
+def plot_configuration(ax, analysis, color="asphericity", frame=None, norm=None):
+    """The last configuration at rho_t (or a given frame), coloured by a or z.
+
+    ``norm``: the asphericity colour scale (default [0, max a] of this frame).
+    """
+    run = analysis.run
+    frame = last_top_frame(analysis) if frame is None else frame
+    if frame is None:
+        unavailable(ax, "no frame at a turning point")
+        return None
+    structure = analysis.structures(frame)
+    info = run.frame_info(frame)
+    ax.set_title(rf"cycle {info['cycle']}, $\rho={info['rho']:.4g}$", fontsize="small")
+    if color == "coordination":
+        return draw_defect_map(ax, run, frame, structure)
+    collection = draw_rings(
+        ax,
+        run.positions(frame),
+        run.ring_index,
+        run.box_length(frame),
+        values=structure.asphericity,
+        norm=norm or Normalize(0.0, max(float(np.nanmax(structure.asphericity)), 1e-3)),
+        cmap=LINE_CMAP,
+    )
+    ax.figure.colorbar(collection, ax=ax, label="asphericity $a$", fraction=0.046, pad=0.02)
+    return collection
+
+
+def plot_rods(ax, analysis, last=10, weight_by_da=False):
+    """Rods at rho_t over the last cycles, coloured by cos(dtheta) to the last frame.
+
+    With ``weight_by_da`` each rod is also scaled by |da| to the previous visit
+    divided by the 95th percentile of the |da| drawn, capped at 1 (so that a few large
+    changes do not shrink every other rod to a dot).
+    """
+    rho_t, frames = top_frames(analysis)
+    if frames.size < 2:
+        unavailable(ax, "fewer than two visits of the turning density")
+        return None
+    window = frames[-last:] if not weight_by_da else frames[-last - 1 :]
+    structures = [analysis.structures(f) for f in window]
+    last_axes = structures[-1].directions
+    values = [np.abs(np.einsum("ij,ij->i", s.directions, last_axes)) for s in structures]
+    weights = None
+    if weight_by_da:
+        weights = [
+            np.abs(b.asphericity - a.asphericity)
+            for a, b in zip(structures[:-1], structures[1:], strict=True)
+        ]
+        top = float(np.nanpercentile(np.concatenate(weights), 95.0))
+        if not top > 0:
+            top = float(np.nanmax(np.concatenate(weights)))
+        if not top > 0:
+            unavailable(ax, r"$|\Delta a| = 0$ for every ring: no rod to draw")
+            return None
+        weights = [np.minimum(w / top, 1.0) for w in weights]
+        structures, values = structures[1:], values[1:]
+    low = float(np.nanpercentile(np.concatenate(values), 1.0))
+    low = min(np.floor(20.0 * low) / 20.0, 0.95) if np.isfinite(low) else 0.0
+    rods = draw_rods(
+        ax,
+        structures,
+        values=values,
+        weights=weights,
+        norm=Normalize(low, 1.0),
+        cmap=ROD_CMAP,
+        alpha=0.6,
+    )
+    what = r"rods $\times|\Delta a|$" if weight_by_da else "rods"
+    ax.set_title(rf"{what}, $\rho_t={rho_t:.4g}$, last {len(structures)} visits", fontsize="small")
+    ax.figure.colorbar(
+        ScalarMappable(rods.norm, rods.get_cmap()),
+        ax=ax,
+        label=r"$\cos\Delta\theta$ to the last visit",
+        fraction=0.046,
+        pad=0.02,
+        extend="min" if low > 0 else "neither",
+    )
+    return rods
+
+
+def plot_strobe_quantity(ax, analyses, key, ylabel, direction=1):
+    """A stroboscopic quantity at each run's main turning density against cycle."""
+    drawn = False
+    for k, analysis in enumerate(analyses):
+        rows = analysis.strobe_group(direction)
+        if rows:
+            ax.plot(
+                [r["cycle_b"] for r in rows],
+                [r[key] for r in rows],
+                "o-",
+                ms=2.5,
+                lw=0.9,
+                color=f"C{k}",
+                label=rf"{analysis.label}, $\rho={rows[0]['rho_turn']:.4g}$",
+            )
+            drawn = True
+    if not drawn:
+        unavailable(ax, "no stroboscopic series")
+        return None
+    ax.set_ylabel(ylabel)
+    cycle_axis(ax)
+    return ax
+
+
+def plot_orientation_series(ax, analysis):
+    """<cos dtheta> at rho_t against cycle: to the last frame and between visits."""
+    rows = analysis.strobe_group(1)
+    if not rows:
+        unavailable(ax, "no stroboscopic series")
+        return None
+    cycles = [r["cycle_b"] for r in rows]
+    ax.plot(
+        cycles,
+        [r["mean_cos_dtheta_last"] for r in rows],
+        "o-",
+        ms=3,
+        lw=0.9,
+        label="to the last visit",
+    )
+    ax.plot(
+        cycles,
+        [r["mean_cos_dtheta"] for r in rows],
+        "s--",
+        ms=3,
+        lw=0.9,
+        label="to the previous visit",
+    )
+    cycle_axis(ax)
+    ax.set_ylabel(r"$\langle\cos\Delta\theta\rangle$")
+    ax.legend(fontsize="x-small")
+    return ax
+
+
+def plot_frame_series(ax, analysis):
+    """f_b between consecutive frames, with the frame's density on a twin axis."""
+    rows = analysis.frame_series_rows
+    if len(rows) < 2:
+        unavailable(ax, "no frame series (fewer than two frames, or over --max-frames)")
+        return None
+    frames = [r["frame"] for r in rows]
+    ax.plot(frames, [r["f_b"] for r in rows], "-", color="C3", lw=0.9)
+    ax.set_xlabel("frame")
+    ax.set_ylabel("$f_b$", color="C3")
+    ax.tick_params(axis="y", labelcolor="C3")
+    twin = ax.twinx()
+    twin.plot(frames, [r["rho"] for r in rows], "-", color="0.5", lw=0.8)
+    twin.set_ylabel(RHO_LABEL, color="0.4")
+    twin.tick_params(axis="y", labelcolor="0.4")
+    return ax
+
+
+def plot_strobe_msd(ax, analysis):
+    """Stroboscopic <dr^2> against cycle at every turning density of the run."""
+    rows = analysis.strobe_rows
+    if not rows:
+        unavailable(ax, "no stroboscopic series")
+        return None
+    keys = list(dict.fromkeys((r["rho_turn"], r["direction"]) for r in rows))
+    for k, (rho, direction) in enumerate(keys):
+        mine = [r for r in rows if (r["rho_turn"], r["direction"]) == (rho, direction)]
+        ax.plot(
+            [r["cycle_b"] for r in mine],
+            [r["msd"] for r in mine],
+            "o-",
+            ms=3,
+            lw=0.9,
+            color=f"C{k}",
+            label=rf"$\rho={rho:.4g}$ " + ("max" if direction == 1 else "min"),
+        )
+    cycle_axis(ax)
+    ax.set_ylabel(r"$\langle dr^2\rangle\ [\sigma^2]$")
+    ax.legend(fontsize="x-small")
+    return ax
+
+
+def plot_hysteresis(ax, analysis):
+    """dP(rho) of the last complete cycle, the monomer-stress densities marked."""
+    rows = analysis.hysteresis_rows
+    if not rows:
+        unavailable(ax, "no complete cycle")
+        return None
+    ax.plot([r["rho"] for r in rows], [r["dP"] for r in rows], "-", color="C0", lw=1.1)
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    for k, row in enumerate(analysis.stress[0]):
+        mark_density(ax, row["rho"], color=f"C{k + 1}", style="--")
+    ax.set_xlabel(RHO_LABEL)
+    ax.set_ylabel(DP_LABEL)
+    ax.set_title(f"{analysis.label}, cycle {rows[0]['cycle']}", fontsize="small")
+    return ax
+
+
+def plot_stress_histograms(ax, analysis, bins=60):
+    """Distributions of dP_m at the shared frame densities, labelled by drho."""
+    rows, samples = analysis.stress
+    if not rows:
+        unavailable(ax, "no frames on both branches at one density")
+        return None
+    for k, row in enumerate(rows):
+        ax.hist(
+            samples[f"dP_m_{k}"],
+            bins=bins,
+            histtype="step",
+            density=True,
+            color=f"C{k + 1}",
+            label=rf"$\Delta\rho={row['delta_rho']:.2g}$",
+        )
+    ax.set_yscale("log")
+    ax.yaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel(r"$\Delta P_m\ [\epsilon\,\sigma^{-2}]$")
+    ax.set_ylabel(r"probability density of $\Delta P_m$")
+    ax.legend(fontsize="x-small")
+    if not rows[0]["precise"]:
+        ax.set_title("float32 frames: unreliable", fontsize="small", color="C3")
+    return ax
+
+
+def d2min_choice(analysis, delta_rho=None):
+    """The drho of the D2min maps: the one nearest ``delta_rho`` (default 1 % of rho_t)."""
+    rows = analysis.d2min_rows
+    if not rows:
+        return None
+    offsets = sorted({r["delta_rho"] for r in rows})
+    if delta_rho is None:
+        delta_rho = 0.01 * (rows[0]["rho"] + rows[0]["delta_rho"])
+    return min(offsets, key=lambda d: abs(d - delta_rho))
+
+
+def plot_d2min_maps(axes, analysis, delta_rho=None):
+    """Forward and reverse D2min maps on two axes, one colour scale (99th percentile)."""
+    chosen = d2min_choice(analysis, delta_rho)
+    if chosen is None:
+        for ax in axes:
+            unavailable(ax, "no D2min (needs frames at rho_t - drho on both legs)")
+        return None
+    rows = [r for r in analysis.d2min_rows if r["delta_rho"] == chosen]
+    values = {
+        path: np.array([r["D2min"] for r in rows if r["path"] == path])
+        for path in ("forward", "reverse")
+    }
+    finite = np.concatenate([v[np.isfinite(v)] for v in values.values()])
+    top = float(np.percentile(finite, 99)) if finite.size else 1.0
+    norm = Normalize(0.0, top if top > 0 else 1.0)
+    run = analysis.run
+    turning = next(r["frame_b"] for r in rows if r["path"] == "forward")
+    collection = None
+    for ax, path in zip(axes, ("forward", "reverse"), strict=True):
+        collection = draw_rings(
+            ax,
+            run.positions(turning),
+            run.ring_index,
+            run.box_length(turning),
+            values=values[path],
+            cmap="magma_r",
+            norm=norm,
+            fill=True,
+            linewidth=0.3,
+        )
+        arrow = (
+            r"\rho_t-\Delta\rho\to\rho_t" if path == "forward" else r"\rho_t\to\rho_t-\Delta\rho"
+        )
+        ax.set_title(rf"{path}: ${arrow}$, $\Delta\rho={chosen:.2g}$", fontsize="small")
+    axes[-1].figure.colorbar(
+        collection,
+        ax=list(axes),
+        label=r"$D^2_\mathrm{min}\ [\sigma^2]$",
+        fraction=0.046,
+        pad=0.02,
+        extend="max",
+    )
+    return collection

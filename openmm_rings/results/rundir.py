@@ -1,0 +1,485 @@
+"""Read-only access to a run directory written by :mod:`openmm_rings.protocol.runner`.
+
+:class:`RunDirectory` joins the three records of a run: the per-step table
+(``observables.csv``, one row per quasistatic step), the frames (``trajectory.nc``,
+a subset of the steps, each carrying its ``step``) and the rings (``checkpoint.npz``).
+A frame is joined to its observables row by its step, which gives it a leg, a
+direction and a cycle.
+
+Legs are the schedule's legs as :func:`openmm_rings.results.branches.branches` cuts
+them: the rows of one leg, with the state the leg starts from prepended, so that a
+turning point (the last row of a leg) is also the first sample of the next leg. A
+frame belongs to the leg of its own row only, so every frame is in exactly one leg.
+
+Densities are matched to within half a grid step: interior steps lie on the grid
+L_j = L_0 alpha^j, so |ln(rho / rho_target)| <= |ln alpha| picks at most one step
+of a leg (rho ~ L^-2 moves by 2 |ln alpha| per step in log scale).
+"""
+
+import json
+from dataclasses import dataclass, replace
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from openmm_rings.errors import ParameterError
+from openmm_rings.io import load_checkpoint, read_frames, read_observables
+
+from .branches import branches
+
+# The file names of openmm_rings.protocol.runner (not imported from there, so that
+# reading a run needs neither OpenMM nor the minimizers).
+PROTOCOL_FILE = "protocol.yaml"
+TOPOLOGY_FILE = "topology.psf"
+TRAJECTORY_FILE = "trajectory.nc"
+OBSERVABLES_FILE = "observables.csv"
+CHECKPOINT_FILE = "checkpoint.npz"
+STATUS_FILE = "status.json"
+
+_CACHED_FRAMES = 8
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One leg of a run.
+
+    Attributes
+    ----------
+    number : int
+        The ``leg`` column (global leg counter).
+    cycle : int
+        The ``cycle`` column of the leg's rows.
+    direction : int
+        +1 compression, -1 decompression.
+    rows : ndarray of int
+        Observables rows of the leg with its starting state prepended (the previous
+        leg's last row, or row 0 for the first leg).
+    complete : bool
+        Whether the leg has ended: another leg follows it, or the run is done. The
+        last leg of a run still in progress is not complete, and its last row is not
+        a turning point.
+    """
+
+    number: int
+    cycle: int
+    direction: int
+    rows: np.ndarray
+    complete: bool = True
+
+    @property
+    def turning_row(self):
+        """The leg's last row: the turning point it ends on."""
+        return int(self.rows[-1])
+
+    @property
+    def own_rows(self):
+        """The leg's own rows, without the prepended starting state."""
+        return self.rows[1:]
+
+
+class RunDirectory:
+    """A run directory, read lazily.
+
+    Parameters
+    ----------
+    path : str or Path
+        The run directory. It must hold ``observables.csv`` with at least one row;
+        the other files are optional and the analyses that need them say so.
+
+    Raises
+    ------
+    ParameterError
+        Field ``RUN_DIR``, when the path is not a run directory.
+    """
+
+    def __init__(self, path):
+        self.path = Path(path)
+        if not self.path.is_dir():
+            raise ParameterError("RUN_DIR", f"{self.path} is not a directory")
+        if not (self.path / OBSERVABLES_FILE).is_file():
+            raise ParameterError(
+                "RUN_DIR", f"{self.path} holds no {OBSERVABLES_FILE}: not a run directory"
+            )
+        if len(self.observables["step"]) == 0:
+            raise ParameterError("RUN_DIR", f"{self.path / OBSERVABLES_FILE} has no rows yet")
+        self._positions = {}
+
+    def __repr__(self):
+        return f"RunDirectory({str(self.path)!r})"
+
+    @property
+    def name(self):
+        """A label for the run: the protocol name, else the directory name."""
+        return self.protocol.get("name") or self.path.name
+
+    # --- the records -------------------------------------------------------------
+
+    @cached_property
+    def protocol(self):
+        """The resolved protocol (dict); empty when ``protocol.yaml`` is missing."""
+        path = self.path / PROTOCOL_FILE
+        return yaml.safe_load(path.read_text()) if path.is_file() else {}
+
+    @cached_property
+    def status(self):
+        """The contents of ``status.json`` (dict); empty when missing."""
+        path = self.path / STATUS_FILE
+        return json.loads(path.read_text()) if path.is_file() else {}
+
+    @cached_property
+    def observables(self):
+        """Columns of ``observables.csv``: dict of (n_rows,) arrays, ``step`` order."""
+        return read_observables(self.path / OBSERVABLES_FILE)
+
+    @property
+    def n_rows(self):
+        """Rows of the observables table (the initial state and every step)."""
+        return len(self.observables["step"])
+
+    @cached_property
+    def _checkpoint(self):
+        path = self.path / CHECKPOINT_FILE
+        return load_checkpoint(path)[0] if path.is_file() else None
+
+    @cached_property
+    def ring_sizes(self):
+        """(n_rings,) monomers per ring, from the checkpoint, else from the topology.
+
+        Raises
+        ------
+        FileNotFoundError
+            When the directory holds neither file.
+        """
+        if self._checkpoint is not None:
+            return np.asarray(self._checkpoint["ring_sizes"], dtype=np.int64)
+        psf = self.path / TOPOLOGY_FILE
+        if not psf.is_file():
+            raise FileNotFoundError(f"{self.path} holds neither {CHECKPOINT_FILE} nor {psf.name}")
+        from openmm_rings.io import load_topology
+
+        residues = load_topology(psf).residues
+        return np.array([residue.n_atoms for residue in residues], dtype=np.int64)
+
+    @property
+    def ring_K(self):
+        """(n_rings,) bending stiffness per ring, or None without a checkpoint."""
+        if self._checkpoint is None:
+            return None
+        return np.asarray(self._checkpoint["ring_K"], dtype=np.float64)
+
+    @cached_property
+    def ring_index(self):
+        """(N,) ring of each monomer: ``repeat(arange(n_rings), ring_sizes)``."""
+        return np.repeat(np.arange(self.ring_sizes.size), self.ring_sizes)
+
+    @property
+    def n_rings(self):
+        """Number of rings."""
+        return int(self.ring_sizes.size)
+
+    # --- legs and cycles -----------------------------------------------------------
+
+    @cached_property
+    def legs(self):
+        """Every leg in run order (list of :class:`Leg`)."""
+        leg_column = self.observables["leg"]
+        cut = branches(self.observables)
+        legs = [
+            Leg(int(leg_column[rows[-1]]), cycle, direction, np.asarray(rows))
+            for rows, direction, cycle in cut
+        ]
+        if legs and not self._last_leg_ended(legs[-1]):
+            legs[-1] = replace(legs[-1], complete=False)
+        return legs
+
+    def _last_leg_ended(self, leg):
+        """A run's last leg has ended when the run is done or it sits on a leg target.
+
+        Interior steps lie on the density grid and a leg's last step lands exactly on
+        its target, so a last density equal (to 1e-9) to one of the protocol's targets
+        means the leg is over even while the run is still going.
+        """
+        if self.status.get("status") == "done":
+            return True
+        rho = float(self.observables["rho"][leg.turning_row])
+        return any(abs(rho / target - 1.0) <= 1e-9 for target in self._leg_targets())
+
+    def _leg_targets(self):
+        targets = []
+        for item in self.protocol.get("schedule", []):
+            for leg in item.get("legs", [item]) if isinstance(item, dict) else []:
+                if isinstance(leg, dict) and "to" in leg:
+                    targets.append(float(leg["to"]))
+        return targets
+
+    @cached_property
+    def complete_cycles(self):
+        """``(cycle, compression leg, decompression leg)`` for each complete cycle.
+
+        A complete cycle is a compression leg followed directly by a decompression
+        that has ended.
+        """
+        return [
+            (up.cycle, up, down)
+            for up, down in zip(self.legs[:-1], self.legs[1:], strict=True)
+            if up.direction == 1 and down.direction == -1 and down.complete
+        ]
+
+    @property
+    def first_compression(self):
+        """The first compression :class:`Leg`, or None."""
+        return next((leg for leg in self.legs if leg.direction == 1), None)
+
+    @cached_property
+    def alpha(self):
+        """Compression factor per step: the protocol's ``step.alpha``, else estimated."""
+        alpha = self.protocol.get("step", {}).get("alpha")
+        if alpha is not None:
+            return float(alpha)
+        steps = np.abs(np.diff(np.log(self.observables["L"])))
+        steps = steps[steps > 0]
+        return float(np.exp(-np.median(steps))) if steps.size else 0.9995
+
+    @property
+    def density_tolerance(self):
+        """Half a grid step in ln(rho): |ln alpha|."""
+        return abs(np.log(self.alpha))
+
+    def row_at_density(self, leg, rho):
+        """The row of a leg (own rows) nearest ``rho`` within half a grid step, or None."""
+        rows = leg.own_rows
+        if rows.size == 0:
+            return None
+        distance = np.abs(np.log(self.observables["rho"][rows] / rho))
+        best = int(np.argmin(distance))
+        return int(rows[best]) if distance[best] <= self.density_tolerance else None
+
+    def turning_densities(self, direction=1):
+        """Distinct densities that legs of ``direction`` end on, most visited first.
+
+        Returns
+        -------
+        list of float
+            Ties in the number of visits are ordered by density, highest first for
+            compression and lowest first for decompression.
+        """
+        ends = [
+            float(self.observables["rho"][leg.turning_row])
+            for leg in self.legs
+            if leg.direction == direction and leg.complete
+        ]
+        groups = _cluster(ends, self.density_tolerance)
+        groups.sort(key=lambda g: (-len(g), -direction * g[0]))
+        return [g[0] for g in groups]
+
+    # --- frames ------------------------------------------------------------------
+
+    @property
+    def has_trajectory(self):
+        """Whether ``trajectory.nc`` exists."""
+        return (self.path / TRAJECTORY_FILE).is_file()
+
+    @cached_property
+    def frames(self):
+        """Per-frame index joined to the observables, dict of (n_frames,) arrays.
+
+        Keys: ``frame``, ``step``, ``row`` (observables row, -1 if the table has no row
+        for that step yet), ``rho``, ``box_length``, ``P``, ``cycle``, ``leg``,
+        ``direction`` (0 for the initial state), ``turning`` (the frame is the last
+        step of its leg). Frames without a row are dropped. Empty without a
+        trajectory.
+        """
+        keys = ("frame", "step", "row", "rho", "box_length", "P", "cycle", "leg", "direction")
+        if not self.has_trajectory:
+            empty = {key: np.zeros(0, dtype=np.int64) for key in keys}
+            empty["turning"] = np.zeros(0, dtype=bool)
+            return empty
+        import netCDF4
+
+        with netCDF4.Dataset(self.path / TRAJECTORY_FILE) as dataset:
+            dataset.set_auto_mask(False)
+            steps = np.asarray(dataset.variables["step"][:], dtype=np.int64)
+            box = np.asarray(dataset.variables["box_length"][:], dtype=np.float64)
+        table_steps = self.observables["step"]
+        where = np.clip(np.searchsorted(table_steps, steps), 0, len(table_steps) - 1)
+        rows = np.where(table_steps[where] == steps, where, -1)
+        keep = rows >= 0
+        rows = rows[keep]
+        turning = np.zeros(self.n_rows, dtype=bool)
+        turning[[leg.turning_row for leg in self.legs if leg.complete]] = True
+        obs = self.observables
+        return {
+            "frame": np.flatnonzero(keep),
+            "step": steps[keep],
+            "row": rows,
+            "rho": obs["rho"][rows],
+            "box_length": box[keep],
+            "P": obs["P"][rows],
+            "cycle": obs["cycle"][rows],
+            "leg": obs["leg"][rows],
+            "direction": obs["direction"][rows],
+            "turning": turning[rows],
+        }
+
+    @property
+    def n_frames(self):
+        """Frames joined to an observables row."""
+        return int(self.frames["frame"].size)
+
+    def frame_info(self, frame):
+        """The joined index entry of one frame (dict of scalars)."""
+        position = self._frame_position(frame)
+        return {key: values[position].item() for key, values in self.frames.items()}
+
+    def _frame_position(self, frame):
+        position = np.searchsorted(self.frames["frame"], frame)
+        if position >= self.n_frames or self.frames["frame"][position] != frame:
+            raise IndexError(f"{self.path}: no frame {frame} joined to the observables")
+        return int(position)
+
+    @cached_property
+    def has_precise_positions(self):
+        """Whether the trajectory stores exact float64 ``positions``."""
+        if not self.has_trajectory:
+            return False
+        import netCDF4
+
+        with netCDF4.Dataset(self.path / TRAJECTORY_FILE) as dataset:
+            return "positions" in dataset.variables
+
+    def positions(self, frame):
+        """(N, 3) float64 monomer positions of a frame (reduced units).
+
+        The exact ``positions`` when the trajectory stores them, else the float32
+        ``coordinates`` converted to float64.
+        """
+        if frame not in self._positions:
+            data = read_frames(self.path / TRAJECTORY_FILE, frames=slice(frame, frame + 1))
+            key = "positions" if "positions" in data else "coordinates"
+            if len(self._positions) >= _CACHED_FRAMES:
+                self._positions.pop(next(iter(self._positions)))
+            self._positions[frame] = np.asarray(data[key][0], dtype=np.float64)
+        return self._positions[frame]
+
+    def box_length(self, frame):
+        """Box side L of a frame (reduced units)."""
+        return float(self.frames["box_length"][self._frame_position(frame)])
+
+    def frames_of_leg(self, leg):
+        """Frames whose rows are a leg's own rows, in order (ndarray of int)."""
+        return self.frames["frame"][self._in_leg(leg)]
+
+    def _in_leg(self, leg):
+        return (self.frames["leg"] == leg.number) & (self.frames["direction"] != 0)
+
+    def turning_frame(self, leg):
+        """The frame at the leg's last step, or None if none was written (or the leg
+        has not ended)."""
+        if not leg.complete:
+            return None
+        hits = self.frames["frame"][self.frames["row"] == leg.turning_row]
+        return int(hits[0]) if hits.size else None
+
+    def turning_frames(self, direction=None):
+        """Frames at the end of a leg (of one direction, if given), in run order."""
+        mask = self.frames["turning"]
+        if direction is not None:
+            mask = mask & (self.frames["direction"] == direction)
+        return self.frames["frame"][mask]
+
+    def turning_points(self, direction=None, rho=None):
+        """Turning frames with their legs, optionally of one direction and density.
+
+        Parameters
+        ----------
+        direction : int, optional
+            +1: ends of compression legs (maxima), -1: ends of decompressions (minima).
+        rho : float, optional
+            Keep the turning points within half a grid step of this density.
+
+        Returns
+        -------
+        list of (int, Leg)
+            ``(frame, leg)`` in run order; ``leg.cycle`` is the cycle of the visit.
+        """
+        out = []
+        for leg in self.legs:
+            if direction is not None and leg.direction != direction:
+                continue
+            frame = self.turning_frame(leg)
+            if frame is None:
+                continue
+            if rho is not None:
+                here = self.observables["rho"][leg.turning_row]
+                if abs(np.log(here / rho)) > self.density_tolerance:
+                    continue
+            out.append((frame, leg))
+        return out
+
+    def frames_at_density(self, rho, direction=None):
+        """For each leg (of ``direction``, if given), its frame nearest ``rho``.
+
+        Only frames within half a grid step of ``rho`` count.
+
+        Returns
+        -------
+        list of (int, Leg)
+            ``(frame, leg)`` in run order.
+        """
+        out = []
+        for leg in self.legs:
+            if direction is not None and leg.direction != direction:
+                continue
+            mine = self._in_leg(leg)
+            if not np.any(mine):
+                continue
+            distance = np.abs(np.log(self.frames["rho"][mine] / rho))
+            best = int(np.argmin(distance))
+            if distance[best] <= self.density_tolerance:
+                out.append((int(self.frames["frame"][mine][best]), leg))
+        return out
+
+    def frame_densities(self):
+        """Densities that the protocol asked frames at (``output.densities``)."""
+        return [float(rho) for rho in self.protocol.get("output", {}).get("densities", [])]
+
+    def probe_densities(self):
+        """Limit-cycle probe densities of the protocol's ``until`` blocks."""
+        probes = []
+        for item in self.protocol.get("schedule", []):
+            if isinstance(item, dict) and "until" in item:
+                probes.extend(float(p) for p in item["until"].get("probes", []))
+        return sorted(set(probes))
+
+    def assembly(self):
+        """An :class:`openmm_rings.Assembly` of the run's rings, for force evaluation.
+
+        Raises
+        ------
+        FileNotFoundError
+            Without ``checkpoint.npz`` (ring stiffnesses are stored only there).
+        """
+        from openmm_rings import Assembly
+
+        if self._checkpoint is None:
+            raise FileNotFoundError(f"{self.path} holds no {CHECKPOINT_FILE}")
+        checkpoint = self._checkpoint
+        return Assembly.from_arrays(
+            checkpoint["ring_sizes"],
+            checkpoint["ring_K"],
+            float(self.observables["L"][-1]),
+            positions=checkpoint["positions"],
+        )
+
+
+def _cluster(values, tolerance):
+    """Group values whose ln differ by at most ``tolerance``; each group sorted."""
+    groups = []
+    for value in sorted(values):
+        if groups and abs(np.log(value / groups[-1][-1])) <= tolerance:
+            groups[-1].append(value)
+        else:
+            groups.append([value])
+    return groups

@@ -1,0 +1,96 @@
+"""Observable tables against the synthetic run's analytic curves (see conftest)."""
+
+import math
+
+import pytest
+
+from openmm_rings.results import RunAnalysis, RunDirectory
+from openmm_rings.results.tables import limit_cycle_table, probe_densities
+
+REL = 1e-9
+"""Relative tolerance for values that are exact up to rounding of a few operations."""
+
+
+@pytest.fixture(scope="module")
+def analysis(cyclic_run):
+    return RunAnalysis(cyclic_run, grid=120)
+
+
+def test_branch_table_recovers_jamming_buckling_and_unjamming(analysis, synthetic):
+    s = synthetic
+    rows = analysis.branch_rows
+    assert [row["direction"] for row in rows] == [1, -1] * 4
+    for row in rows:
+        if row["direction"] == 1:
+            assert row["rho_J"] == pytest.approx(s.density(s.J_JAM), rel=1e-14)
+            assert row["Z_J"] == pytest.approx(3.4, abs=1e-12)
+            assert row["rho_b"] == pytest.approx(s.density(s.J_BUCKLE), rel=1e-14)
+            # P is linear above the kink, so B = rho dP/drho peaks at rho_t: k_c rho_t.
+            assert row["B_max"] == pytest.approx(s.slope(row["cycle"]) * s.density(s.J_T), rel=REL)
+            assert math.isnan(row["rho_unjam"])
+        else:
+            assert row["rho_unjam"] == pytest.approx(s.density(s.J_UNJAM), rel=1e-14)
+            assert math.isnan(row["rho_J"]) and math.isnan(row["rho_b"])
+
+
+def test_cycle_table_loop_area_and_pressure_difference(analysis, synthetic):
+    s = synthetic
+    rows = analysis.cycle_rows
+    assert [row["cycle"] for row in rows] == [1, 2, 3, 4]
+    gap = s.density(s.J_UNJAM) - s.density(s.J_JAM - 1)
+    for row in rows:
+        cycle = row["cycle"]
+        # The loop is the triangle (rho_kink, 0), (rho_unjam, 0), (rho_t, P_t).
+        assert row["loop_area"] == pytest.approx(0.5 * gap * s.top_pressure(cycle), rel=REL)
+        assert row["dP_min"] == pytest.approx(-s.slope(cycle) * gap, rel=REL)
+        assert row["rho_at_dP_min"] == pytest.approx(s.density(s.J_UNJAM), rel=1e-14)
+
+
+def test_limit_cycle_table_follows_each_probe(analysis, synthetic):
+    s = synthetic
+    high, low = s.density(s.J_T - 2), s.density(s.J_JAM + 1)
+    assert analysis.probes == pytest.approx([low, high], rel=1e-14)
+    rows = analysis.limit_cycle_rows
+    assert len(rows) == 2 * 8  # two probes, every leg reaches both
+    for row in rows:
+        j = s.J_T - 2 if row["probe"] == analysis.probes[1] else s.J_JAM + 1
+        expected = s.pressure(j, row["cycle"], row["direction"])
+        assert row["P"] == pytest.approx(expected, rel=REL, abs=1e-15)
+        if row["cycle"] == 1:
+            assert math.isnan(row["dP_previous"])
+        else:
+            before = s.pressure(j, row["cycle"] - 1, row["direction"])
+            assert row["dP_previous"] == pytest.approx(expected - before, rel=1e-6, abs=1e-14)
+
+
+def test_probes_fall_back_to_the_last_compression(cyclic_run, synthetic):
+    run = RunDirectory(cyclic_run)
+    run.protocol["output"]["densities"] = []
+    probes = probe_densities(run)
+    assert len(probes) == 4
+    # Spread between the last cycle's jamming density and rho_t, on grid points.
+    assert min(probes) > synthetic.density(synthetic.J_JAM) * (1 - 1e-12)
+    assert max(probes) < synthetic.density(synthetic.J_T)
+    rows, notes = limit_cycle_table(run, probes)
+    assert len(rows) == 4 * 8 and notes == []
+
+
+def test_requested_probes_win(cyclic_run, synthetic):
+    rho = synthetic.density(3)
+    analysis = RunAnalysis(cyclic_run, densities=[rho])
+    assert analysis.probes == [rho]
+    # Below rho_J on every leg, so P = 0 everywhere.
+    assert all(row["P"] == 0.0 for row in analysis.limit_cycle_rows)
+
+
+def test_hysteresis_table_of_the_last_cycle(analysis, synthetic):
+    s = synthetic
+    rows = analysis.hysteresis_rows
+    assert {row["cycle"] for row in rows} == {4}
+    assert len(rows) == s.J_T - s.J_M + 1  # every grid point of the cycle
+    for row in rows:
+        j = round(math.log(s.length(0) ** 2 * row["rho"] / s.N_MONOMERS) / -math.log(0.99) / 2)
+        assert row["rho"] == pytest.approx(s.density(j), rel=1e-12)
+        expected = s.pressure(j, 4, -1) - s.pressure(j, 4, 1)
+        assert row["dP"] == pytest.approx(expected, rel=REL, abs=1e-14)
+        assert row["P_decompression"] - row["P_compression"] == pytest.approx(row["dP"], abs=1e-14)
