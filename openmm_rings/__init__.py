@@ -5,6 +5,7 @@ Reduced Lennard-Jones units throughout (sigma = epsilon = monomer mass = 1).
 
 from openmm_rings.assembly import Assembly
 from openmm_rings.errors import BondBrokenError, ParameterError
+from openmm_rings.minimize import minimize
 from openmm_rings.model import ModelConstants
 from openmm_rings.population import RingPopulation
 from openmm_rings.reference import Evaluation
@@ -16,5 +17,6 @@ __all__ = [
     "ModelConstants",
     "ParameterError",
     "RingPopulation",
+    "minimize",
 ]
 __version__ = "0.1.0"

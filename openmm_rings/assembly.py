@@ -94,6 +94,7 @@ class Assembly:
         density=None,
         packing_fraction=None,
         seed=0,
+        placement="lattice",
         **population_overrides,
     ):
         """Sample a population and place it as regular polygons at low density.
@@ -112,6 +113,9 @@ class Assembly:
             polygon's circumradius; 0.68 if neither is given (SPEC section 2).
         seed : int
             Seeds both the population and the placement.
+        placement : {"lattice", "random"}
+            Ring centres start on a square lattice or at random (a disordered
+            packing); overlaps are then removed (:func:`~openmm_rings.geometry.place_disks`).
         **population_overrides
             Other :class:`RingPopulation` fields (``mean_stiffness``,
             ``size_polydispersity``, ``stiffness_polydispersity``).
@@ -126,7 +130,7 @@ class Assembly:
         sizes, stiffness = population.sample(rng)
         constants = ModelConstants.default()
         length = box_length_for(sizes, constants, density, packing_fraction)
-        positions = place_rings(sizes, length, constants, rng)
+        positions = place_rings(sizes, length, constants, rng, placement)
         return cls(sizes, stiffness, positions, length, constants, population, seed)
 
     @property
@@ -234,7 +238,7 @@ def box_length_for(ring_sizes, constants, density=None, packing_fraction=None):
     return float(np.sqrt(np.pi * np.sum(radius**2) / phi))
 
 
-def place_rings(ring_sizes, box_length, constants, rng):
+def place_rings(ring_sizes, box_length, constants, rng, placement="lattice"):
     """Regular polygons at random orientations, placed without overlap.
 
     The polygon side is the equilibrium bond length, so every isolated ring starts
@@ -247,6 +251,8 @@ def place_rings(ring_sizes, box_length, constants, rng):
     box_length : float
     constants : ModelConstants
     rng : numpy.random.Generator
+    placement : {"lattice", "random"}
+        Start of the ring centres (see :func:`~openmm_rings.geometry.place_disks`).
 
     Returns
     -------
@@ -255,7 +261,7 @@ def place_rings(ring_sizes, box_length, constants, rng):
     """
     bond = constants.equilibrium_bond_length()
     radii = circumradius(ring_sizes, bond)
-    centers = place_disks(radii + 0.5 * constants.wca_cutoff, box_length, rng)
+    centers = place_disks(radii + 0.5 * constants.wca_cutoff, box_length, rng, start=placement)
     angles = rng.uniform(0.0, 2.0 * np.pi, size=len(ring_sizes))
     xy = np.concatenate(
         [

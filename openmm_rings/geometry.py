@@ -64,11 +64,15 @@ def minimum_image(vectors, box_length):
     return vectors - box_length * np.round(vectors / box_length)
 
 
-def place_disks(radii, box_length, rng, attempts=10):
+PLACEMENTS = ("lattice", "random")
+
+
+def place_disks(radii, box_length, rng, attempts=10, start="lattice"):
     """Centres of non-overlapping disks in a periodic square box.
 
-    Disks start on a square lattice (random assignment of disks to sites). If the
-    lattice spacing is too small for the largest disk, overlaps are removed by
+    With ``start="lattice"`` disks start on a square lattice (random assignment of
+    disks to sites); with ``start="random"`` at uniformly random centres, which gives
+    a disordered packing. If the start overlaps, overlaps are removed by
     minimising a harmonic overlap energy, which has zero-energy solutions at any
     packing fraction well below random close packing; a start that jams is retried
     from uniformly random centres, up to ``attempts`` times in all.
@@ -84,6 +88,8 @@ def place_disks(radii, box_length, rng, attempts=10):
         Seeded generator (site assignment, random restarts).
     attempts : int
         Starts to try before giving up.
+    start : {"lattice", "random"}
+        Where the disks start.
 
     Returns
     -------
@@ -101,9 +107,14 @@ def place_disks(radii, box_length, rng, attempts=10):
     spacing = box_length / n_side
     grid = (np.arange(n_side) + 0.5) * spacing
     sites = np.stack(np.meshgrid(grid, grid, indexing="ij"), axis=-1).reshape(-1, 2)
-    centers = sites[rng.permutation(len(sites))[:n]]
-    if spacing >= 2.0 * radii.max():
-        return centers
+    if start not in PLACEMENTS:
+        raise ParameterError("placement", f"must be one of {', '.join(PLACEMENTS)}, got {start!r}")
+    if start == "random":
+        centers = rng.uniform(0.0, box_length, size=(n, 2))
+    else:
+        centers = sites[rng.permutation(len(sites))[:n]]
+        if spacing >= 2.0 * radii.max():
+            return centers
     phi = np.pi * np.sum(radii**2) / box_length**2
     if 4.0 * radii.max() >= box_length:
         raise ParameterError("density", "too high: the box is less than two rings across")

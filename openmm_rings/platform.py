@@ -6,6 +6,7 @@ fastest *double-precision* platform present: CUDA, then OpenCL (``Precision=doub
 then Reference. CPU is used only when asked for by name.
 """
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,10 @@ from openmm_rings.geometry import minimum_image
 from openmm_rings.system import FORCE_GROUPS
 
 DOUBLE_PRECISION_ORDER = ("CUDA", "OpenCL", "Reference")
+
+POCL_BASIC_BELOW = 10_000
+"""Below this many particles pocl's single-threaded ``basic`` device is faster than its
+``pthread`` device (measured: 2x at N = 2048; ``pthread`` 1.7x faster at N = 1e5)."""
 _PRECISION_PROPERTY = {"CUDA": "Precision", "OpenCL": "Precision"}
 
 
@@ -26,7 +31,17 @@ def available_platforms():
     ]
 
 
-def select_platform(name=None):
+def prefer_pocl_device(n_particles):
+    """Choose pocl's CPU device for a system size, unless ``POCL_DEVICES`` is already set.
+
+    pocl reads the variable when the process creates its first OpenCL context, so this
+    takes effect only before that; it has no effect on GPU OpenCL drivers.
+    """
+    if "POCL_DEVICES" not in os.environ and n_particles < POCL_BASIC_BELOW:
+        os.environ["POCL_DEVICES"] = "basic"
+
+
+def select_platform(name=None, n_particles=None):
     """An OpenMM platform and its properties, double precision wherever it has a choice.
 
     Parameters
@@ -34,6 +49,8 @@ def select_platform(name=None):
     name : str, optional
         ``"CUDA"``, ``"OpenCL"``, ``"Reference"`` or ``"CPU"``. ``None`` takes the
         first of CUDA, OpenCL, Reference that is present.
+    n_particles : int, optional
+        System size, used to pick pocl's device (:func:`prefer_pocl_device`).
 
     Returns
     -------
@@ -54,6 +71,8 @@ def select_platform(name=None):
         raise ParameterError(
             "platform", f"{name!r} is not available; present: {', '.join(present)}"
         )
+    if name == "OpenCL" and n_particles is not None:
+        prefer_pocl_device(n_particles)
     properties = {_PRECISION_PROPERTY[name]: "double"} if name in _PRECISION_PROPERTY else {}
     return openmm.Platform.getPlatformByName(name), properties
 
@@ -69,7 +88,7 @@ def create_context(system, integrator=None, platform=None):
     platform : str, optional
         Platform name, see :func:`select_platform`.
     """
-    chosen, properties = select_platform(platform)
+    chosen, properties = select_platform(platform, system.getNumParticles())
     integrator = integrator if integrator is not None else openmm.VerletIntegrator(0.001)
     return openmm.Context(system, integrator, chosen, properties)
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from openmm_rings import Assembly, ParameterError
-from openmm_rings.analysis import asphericity
+from openmm_rings.analysis import asphericity, ring_centers
 from openmm_rings.assembly import DEFAULT_PACKING_FRACTION
 from openmm_rings.geometry import circumradius, minimum_image
 from openmm_rings.reference import pair_terms
@@ -98,3 +98,18 @@ def test_bad_input_names_the_field(call, field):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.field == field
+
+
+def test_random_placement_is_disordered_and_overlap_free():
+    lattice = Assembly.generate("M0", n_rings=25, mean_monomers=24, seed=3)
+    random = Assembly.generate("M0", n_rings=25, mean_monomers=24, seed=3, placement="random")
+    assert _inter_ring_pairs(random) == 0
+    assert random.evaluate().fnorm < 1e-9
+    centers = ring_centers(random.positions, random.ring_index, random.box_length)
+    spacing = random.box_length / 5
+    offsets = np.mod(centers - 0.5 * spacing, spacing)
+    assert np.std(offsets) > 0.1 * spacing
+    assert not np.array_equal(lattice.positions, random.positions)
+    with pytest.raises(ParameterError) as info:
+        Assembly.generate("M0", n_rings=4, mean_monomers=12, placement="hex")
+    assert info.value.field == "placement"

@@ -100,7 +100,7 @@ class Minimizer:
         if not max_iterations >= 1:
             raise ParameterError("max_iterations", f"must be >= 1, got {max_iterations}")
         self.assembly = assembly
-        self._platform, self._properties = select_platform(platform)
+        self._platform, self._properties = select_platform(platform, assembly.n_monomers)
         self.platform_name = self._platform.getName()
         if energy_scale is None:
             fixed_point = self.platform_name in ("CUDA", "OpenCL")
@@ -130,6 +130,7 @@ class Minimizer:
                          "refinements": refinements}
         self.context = None
         self.pair_list_builds = 0
+        self._fresh_list = False
 
     def minimize(self, positions, box_length, ftol=1e-7):
         """Minimize one configuration to |F|_2 < ``ftol``.
@@ -222,15 +223,32 @@ class Minimizer:
             self.pair_list_builds += 1
             self._create_context()
             self.method.set_pair_reference(loaded)
+        elif self._fresh_list:
+            loaded = contiguous_rings(positions, self.assembly.topology, box_length)
+            self._rebuild(loaded, box_length)
         else:
             loaded, displacement = self.pairs.nearest_images(positions, box_length)
             reach = self.pairs.reach(box_length)
             if displacement > reach or reach < _EARLY_REBUILD * self.pairs.skin / np.sqrt(8.0):
                 loaded = contiguous_rings(positions, self.assembly.topology, box_length)
                 self._rebuild(loaded, box_length)
+        self._fresh_list = False
         set_configuration(self.context, loaded, box_length)
         self.method.set_pair_test(box_length / self.pairs.reference_box,
                                   self.pairs.reach(box_length))
+
+    def restart(self):
+        """Make the next minimization start as a new Minimizer's would.
+
+        The Verlet list (and the periodic images it holds positions in) depends on
+        where it was last built, so two minimizers at the same configuration can
+        differ in the last bits. After ``restart`` the next call rebuilds the list
+        from its own start positions, exactly as a fresh Minimizer does: a protocol
+        that restarts at every checkpoint gives a resumed run bit-identical results.
+        """
+        if self._fallback is not None:
+            self._fallback.restart()
+        self._fresh_list = self.pairs is not None and self.context is not None
 
     def _create_context(self):
         self.context = openmm.Context(self.system, self.method.integrator, self._platform,

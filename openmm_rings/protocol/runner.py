@@ -88,6 +88,7 @@ def build_assembly(protocol):
             density=initial["density"],
             packing_fraction=initial["packing_fraction"],
             seed=system["seed"],
+            placement=initial["placement"],
         )
     except ParameterError as err:
         section = "system" if err.field in _SYSTEM_FIELDS else "initial"
@@ -238,6 +239,7 @@ class Run:
                 self.schedule.finish_leg(cursor)
             if ends_leg or cursor.step % checkpoint_every == 0 or cursor.done:
                 self._checkpoint(state)
+                minimizer.restart()
 
     def _begin(self, minimizer):
         self.directory.mkdir(parents=True, exist_ok=True)
@@ -279,6 +281,7 @@ class Run:
         state["observables"].append(row)
         self._write_frame(state, row)
         self._checkpoint(state)
+        minimizer.restart()
         return state
 
     def _restore(self):

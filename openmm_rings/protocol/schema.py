@@ -86,6 +86,7 @@ _SECTIONS = {
     "initial": {
         "packing_fraction": _Field(float, None, lambda x: 0 < x < 0.9, "in (0, 0.9)"),
         "density": _Field(float, None, lambda x: 0 < x <= MAX_DENSITY, f"in (0, {MAX_DENSITY}]"),
+        "placement": _Field(str, "random", choices=("random", "lattice")),
         "temperature": _Field(float, 1.0, _positive, "> 0"),
         "equilibration_time": _Field(float, 100.0, lambda x: x >= 0, ">= 0"),
         "timestep": _Field(float, 0.005, lambda x: 0 < x <= 0.01, "in (0, 0.01]"),

@@ -7,7 +7,7 @@ import pytest
 TINY = textwrap.dedent("""\
     name: tiny
     system: {parameter_set: M0, n_rings: 4, mean_monomers: 12, seed: 1}
-    initial: {equilibration_time: 1.0}
+    initial: {equilibration_time: 1.0, placement: lattice}
     step: {alpha: 0.99, platform: Reference}
     schedule:
       - to: 0.60

@@ -18,7 +18,7 @@ BASE = textwrap.dedent("""\
     name: tiny
     system: {parameter_set: M0, n_rings: 4, mean_monomers: 12}
     initial: {equilibration_time: 0.5}
-    step: {alpha: 0.99, platform: Reference, minimizer: {pair_list: false}}
+    step: {alpha: 0.99, platform: Reference}
     schedule:
       - to: 0.6
       - repeat: 2
