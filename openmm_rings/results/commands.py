@@ -13,7 +13,14 @@ from .options import COLORINGS, FRAME_SPEC_HELP, MAX_SERIES_FRAMES, check_grid
 
 
 def _analyze(args):
+    from openmm_rings.sweep.aggregate import aggregate, is_sweep_directory
+
     from .run_analysis import analyze
+
+    if is_sweep_directory(args.run_dir):
+        path, rows = aggregate(args.run_dir)
+        print(f"{path}: {len(rows)} groups of runs (means and spread over seeds)")
+        return 0
 
     written, notes = analyze(
         args.run_dir,

@@ -79,3 +79,27 @@ def test_sweep_survives_a_killed_worker_and_reruns_as_no_op(sweep, tmp_path):
     for column in COLUMNS:
         if column != "wall_s":
             np.testing.assert_array_equal(resumed[column], reference[column], err_msg=column)
+
+
+def test_aggregate_over_seeds(tmp_path):
+    """Means and spread over seeds, grouped by the other axes, from summary.csv."""
+    from openmm_rings.cli import main
+    from openmm_rings.sweep.aggregate import aggregate
+
+    (tmp_path / "sweep.yaml").write_text("name: s\naxes: [system, seed]\nruns: []\n")
+    (tmp_path / "summary.csv").write_text(
+        "run,system,seed,status,steps,wall_s,rho_J,Z_J,rho_b,loop_area\n"
+        "a,M0,1,done,10,1.0,0.10;0.11,3.0;3.2,0.12;0.13,0.5\n"
+        "b,M0,2,done,10,1.0,0.12;0.13,3.4;3.6,0.14;0.15,0.7\n"
+        "c,K30,1,failed,3,1.0,,,,\n")
+    path, rows = aggregate(tmp_path)
+    m0 = next(r for r in rows if r["system"] == "M0")
+    assert (m0["runs"], m0["done"]) == (2, 2)
+    assert m0["rho_J_first_mean"] == pytest.approx(0.11, rel=1e-12)
+    assert m0["rho_J_last_std"] == pytest.approx(np.std([0.11, 0.13], ddof=1), rel=1e-12)
+    assert m0["Z_J_first_mean"] == pytest.approx(3.2, rel=1e-12)
+    assert m0["loop_area_mean"] == pytest.approx(0.6, rel=1e-12)
+    k30 = next(r for r in rows if r["system"] == "K30")
+    assert k30["done"] == 0 and np.isnan(k30["rho_J_first_mean"])
+    assert main(["analyze", str(tmp_path)]) == 0
+    assert path.read_text().startswith("system,runs,done,")
