@@ -192,6 +192,7 @@ class Run:
         minimizer = Minimizer(
             self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
         )
+        self.platform = minimizer.platform_name
         if (self.directory / CHECKPOINT_FILE).exists():
             state = self._restore()
         else:
