@@ -71,6 +71,10 @@ def _positive(x):
     return x > 0
 
 
+_DENSITY = _Field(float, None, lambda x: 0 < x <= MAX_DENSITY, f"in (0, {MAX_DENSITY}]")
+"""Any density in a protocol: a leg target, a probe, a frame density, rho_0."""
+
+
 _SECTIONS = {
     "system": {
         "parameter_set": _Field(str, "M0", choices=forcefield.available_parameter_sets()),
@@ -85,7 +89,7 @@ _SECTIONS = {
     },
     "initial": {
         "packing_fraction": _Field(float, None, lambda x: 0 < x < 0.9, "in (0, 0.9)"),
-        "density": _Field(float, None, lambda x: 0 < x <= MAX_DENSITY, f"in (0, {MAX_DENSITY}]"),
+        "density": _DENSITY,
         "placement": _Field(str, "random", choices=("random", "lattice")),
         "temperature": _Field(float, 1.0, _positive, "> 0"),
         "equilibration_time": _Field(float, 100.0, lambda x: x >= 0, ">= 0"),
@@ -187,9 +191,7 @@ def _target(leg, path):
     if "to" not in leg:
         raise ParameterError(f"{path}.to", "is required: the target density of the leg")
     return {
-        "to": _Field(
-            float, None, lambda x: 0 < x <= MAX_DENSITY, f"in (0, {MAX_DENSITY}]"
-        ).validate(leg["to"], f"{path}.to")
+        "to": _DENSITY.validate(leg["to"], f"{path}.to")
     }
 
 
@@ -232,7 +234,6 @@ def _until(raw, path):
     probes = raw.get("probes")
     if not isinstance(probes, list) or not probes:
         raise ParameterError(f"{path}.probes", "must be a non-empty list of densities")
-    density = _Field(float, None, lambda x: 0 < x <= MAX_DENSITY, f"in (0, {MAX_DENSITY}]")
     tolerance = _Field(float, None, _positive, "> 0").validate(
         raw.get("tolerance"), f"{path}.tolerance"
     )
@@ -240,7 +241,7 @@ def _until(raw, path):
         raw.get("max_cycles"), f"{path}.max_cycles"
     )
     return {
-        "probes": [density.validate(p, f"{path}.probes[{j}]") for j, p in enumerate(probes)],
+        "probes": [_DENSITY.validate(p, f"{path}.probes[{j}]") for j, p in enumerate(probes)],
         "tolerance": DEFAULT_CYCLE_TOLERANCE if tolerance is None else tolerance,
         "max_cycles": DEFAULT_MAX_CYCLES if max_cycles is None else max_cycles,
     }
@@ -250,5 +251,4 @@ def _densities(raw_output):
     values = raw_output.get("densities", []) if isinstance(raw_output, dict) else []
     if not isinstance(values, list):
         raise ParameterError("output.densities", "must be a list of densities")
-    density = _Field(float, None, lambda x: 0 < x <= MAX_DENSITY, f"in (0, {MAX_DENSITY}]")
-    return [density.validate(v, f"output.densities[{j}]") for j, v in enumerate(values)]
+    return [_DENSITY.validate(v, f"output.densities[{j}]") for j, v in enumerate(values)]
