@@ -7,6 +7,7 @@ observables.csv).
 
 import argparse
 import sys
+from pathlib import Path
 
 from openmm_rings.errors import ParameterError
 
@@ -43,8 +44,23 @@ def _demo(args):
 
 
 def _validate(args):
-    from openmm_rings.protocol import Run, load_protocol
+    import yaml
 
+    from openmm_rings.protocol import Run, load_protocol
+    from openmm_rings.sweep import load_sweep
+
+    try:
+        raw = yaml.safe_load(Path(args.protocol).read_text())
+    except (OSError, yaml.YAMLError):
+        raw = None  # load_protocol reports it, naming the file
+    if isinstance(raw, dict) and "axes" in raw:
+        sweep = load_sweep(args.protocol)
+        steps = [Run(run.protocol, directory=".").total_steps for run in sweep.runs]
+        print(
+            f"{args.protocol}: valid sweep {sweep.name!r}. {len(sweep.runs)} runs over "
+            f"{', '.join(sweep.axes)}, at most {sum(steps)} steps in all."
+        )
+        return 0
     run = Run(load_protocol(args.protocol), directory=".")
     assembly = run.assembly
     print(
@@ -114,8 +130,10 @@ def build_parser():
     )
     demo.set_defaults(handler=_demo)
 
-    validate = commands.add_parser("validate", help="check a protocol file, run nothing")
-    validate.add_argument("protocol", help="protocol YAML file")
+    validate = commands.add_parser(
+        "validate", help="check a protocol or sweep file, run nothing"
+    )
+    validate.add_argument("protocol", help="protocol or sweep YAML file")
     validate.set_defaults(handler=_validate)
 
     run = commands.add_parser("run", help="run a protocol into a run directory")

@@ -9,9 +9,9 @@ base:
   initial: {equilibration_time: 5.0}
   step: {alpha: 0.99, remap: centers}
   schedule:
-    - to: 0.36
+    - to: 0.40
     - repeat: 1
-      legs: [{to: 0.30}, {to: 0.36}]
+      legs: [{to: 0.34}, {to: 0.40}]
   output: {every: 0, turning_points: true, checkpoint_every: 10}
 axes:
   system: [M0, K30, P30]

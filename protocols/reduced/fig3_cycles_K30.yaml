@@ -1,10 +1,10 @@
 # Fig. 3a-e, k and Fig. 5e-h: K30 cycles between 0.090 and 0.133 until the limit cycle.
-# reduced size (25 rings, alpha = 0.998, fewer cycles): a 2-core machine.
+# reduced size (25 rings, alpha = 0.99, at most 2 training cycles): a 2-core machine.
 name: fig3_cycles_K30_reduced
 system: {parameter_set: K30, n_rings: 25, seed: 1}
 initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 20.0}
-step: {alpha: 0.998, remap: affine, ftol: 1.0e-7}
+step: {alpha: 0.99, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000}}
 schedule:
-  - until: {probes: [0.1, 0.11, 0.12, 0.13], tolerance: 1.0e-4, max_cycles: 6}
+  - until: {probes: [0.1, 0.11, 0.12, 0.13], tolerance: 1.0e-4, max_cycles: 2}
     legs: [{to: 0.133}, {to: 0.09}]
 output: {every: 0, densities: [0.104, 0.1317, 0.128, 0.123], turning_points: true, checkpoint_every: 25}

@@ -89,3 +89,15 @@ def test_bad_sweep_names_the_field(tmp_path, sweep, field):
     with pytest.raises(ParameterError) as info:
         load_sweep(_files(tmp_path, sweep))
     assert info.value.field == field
+
+
+def test_validate_checks_a_sweep_file(tmp_path, capsys):
+    from openmm_rings.cli import main
+
+    good = _files(tmp_path, "base: base.yaml\naxes: {rho_t: [0.55, 0.6], seed: [1, 2]}\n")
+    assert main(["validate", str(good)]) == 0
+    out = capsys.readouterr().out
+    assert "valid sweep" in out and "4 runs over rho_t, seed" in out
+    bad = _files(tmp_path, "base: base.yaml\naxes: {rho_t: [0.6], step.alpha: [1.5]}\n")
+    assert main(["validate", str(bad)]) == 2
+    assert "step.alpha" in capsys.readouterr().err
