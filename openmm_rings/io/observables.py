@@ -99,7 +99,7 @@ class ObservablesWriter:
         return writer
 
     def append(self, row):
-        """Append one row.
+        """Append one row and flush it to the operating system (no ``fsync``).
 
         Parameters
         ----------
@@ -120,6 +120,7 @@ class ObservablesWriter:
             raise ValueError(f"observables row: missing columns {missing}, unexpected {unexpected}")
         fields = [_format(name, row[name]) for name in self.columns]
         self._handle.write((",".join(fields) + "\n").encode("ascii"))
+        self._handle.flush()  # readers (tail, a notebook) see each step; fsync waits
         self.n_rows += 1
 
     def flush_and_sync(self):

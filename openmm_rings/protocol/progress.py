@@ -9,7 +9,8 @@ class Progress:
 
     On a terminal it redraws one line (step, rho, P, |F|, rate, ETA) at most a few
     times a second; elsewhere (a log file, a cluster job) it writes one plain line
-    per finished leg and nothing else.
+    per finished leg, and a plain progress line at most every ``log_interval``
+    seconds, so a slow leg still shows it is alive without flooding the log.
 
     Parameters
     ----------
@@ -19,13 +20,16 @@ class Progress:
         Defaults to ``sys.stderr``.
     interval : float
         Minimum seconds between redraws on a terminal.
+    log_interval : float
+        Minimum seconds between progress lines when not on a terminal.
     """
 
-    def __init__(self, total, stream=None, interval=0.2):
+    def __init__(self, total, stream=None, interval=0.2, log_interval=60.0):
         self.total = max(int(total), 1)
         self.stream = stream if stream is not None else sys.stderr
         self.interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.interval = interval
+        self.log_interval = log_interval
         self._start = time.monotonic()
         self._first_step = None
         self._last_draw = 0.0
@@ -35,7 +39,15 @@ class Progress:
         if self._first_step is None:
             self._first_step = (row["step"], time.monotonic())
         now = time.monotonic()
-        if not self.interactive or now - self._last_draw < self.interval:
+        if not self.interactive:
+            if self._last_draw == 0.0:
+                self._last_draw = now
+            elif now - self._last_draw >= self.log_interval:
+                self._last_draw = now
+                self.stream.write(self._line(row, now) + "\n")
+                self.stream.flush()
+            return
+        if now - self._last_draw < self.interval:
             return
         self._last_draw = now
         self.stream.write("\r" + self._line(row, now) + "\x1b[K")

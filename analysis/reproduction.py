@@ -1,0 +1,244 @@
+"""The reproduction report's numbers: analyze the reduced runs, tabulate ours beside the paper's.
+
+Runs ``openmm-rings analyze`` on every run directory found under RUNS (named after the
+protocols in ``protocols/reduced/``: ``RUNS/fig1_compression_M0`` ...), copies each
+run's resolved protocol, status and observables next to its tables and figures, and
+writes ``numbers.csv`` and ``numbers.md``: one row per quantity the paper states, with
+the run it comes from, its size and seed. Missing runs give empty rows.
+
+    python analysis/reproduction.py runs/reduced --out docs/reproduction
+"""
+
+import argparse
+import csv
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from openmm_rings.results import RunDirectory
+from openmm_rings.results.run_analysis import analyze
+
+SYSTEMS = ("M0", "K30", "P30")
+CYCLE_RUNS = {"M0": "fig2_cycles_M0", "K30": "fig3_cycles_K30", "P30": "fig3_cycles_P30"}
+PAPER = {
+    ("Z_J, first compression", "M0"): 3.334,
+    ("Z_J, first compression", "K30"): 3.435,
+    ("Z_J, first compression", "P30"): 3.425,
+    ("rho_J, last cycle", "M0"): 0.1059,
+    ("rho_b, last cycle", "M0"): 0.1091,
+    ("rho_J, last cycle", "K30"): 0.1040,
+    ("rho_b, last cycle", "K30"): 0.1118,
+    ("rho_J, last cycle", "P30"): 0.0929,
+    ("rho_b, last cycle", "P30"): 0.1012,
+    ("rho_b - rho_J, first cycle", "M0"): 0.0140,
+    ("cycles to the limit cycle", "M0"): 40,
+    ("f_b at rho_t, last two cycles", "K30"): 0.001,
+    ("f_b at rho_t, last two cycles", "P30"): 0.006,
+    ("<dr^2>/<R_g^2> at rho_t, last two cycles", "K30"): 0.2,
+    ("<dr^2>/<R_g^2> at rho_t, last two cycles", "P30"): 0.2,
+    ("min dP, last cycle", "M0"): -0.002,
+    ("min dP, last cycle", "K30"): -0.02,
+    ("min dP, last cycle", "P30"): -0.02,
+}
+"""(quantity, system) -> the paper's value (polydisperse dP: "an order of magnitude
+larger" than M0's, entered as -0.02)."""
+QUANTITIES = (
+    "Z_J, first compression",
+    "rho_J, first compression",
+    "rho_b, first compression",
+    "rho_J, first cycle",
+    "rho_b, first cycle",
+    "rho_b - rho_J, first cycle",
+    "rho_J, last cycle",
+    "rho_b, last cycle",
+    "cycles to the limit cycle",
+    "f_b at rho_t, last two cycles",
+    "<dr^2>/<R_g^2> at rho_t, last two cycles",
+    "min dP, last cycle",
+    "rho at min dP, last cycle",
+)
+"""Rows of the numbers table, in order."""
+FIGURES = (
+    ("fig1", ["fig1_compression_M0", "fig1_compression_K30", "fig1_compression_P30"], []),
+    ("fig2", ["fig2_cycles_M0"], ["--compare", "fig2_cycles_M0_jammed"]),
+    ("fig3", ["fig3_cycles_K30", "fig3_cycles_P30"], []),
+    ("fig4", ["fig4a_alternating_K30", "fig4d_overdrive_subcycle_P30"], []),
+    ("fig5", ["fig2_cycles_M0", "fig3_cycles_K30", "fig3_cycles_P30"], []),
+)
+"""Figure script, its runs, extra arguments (naming runs); runs that are missing are left
+out, and a figure with none of its runs is not drawn."""
+COPIED = ("protocol.yaml", "status.json", "observables.csv")
+
+
+def read_csv(path):
+    """Rows of a CSV table as dicts of floats (text kept where not a number)."""
+    if not path.is_file():
+        return []
+    with open(path) as handle:
+        return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(handle)]
+
+
+def _number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def analyze_run(path, out):
+    """Analyze one run into ``out`` and copy its small files there; the run's facts."""
+    out.mkdir(parents=True, exist_ok=True)
+    analyze(path, out=out)
+    for name in COPIED:
+        shutil.copy2(path / name, out / name)
+    run = RunDirectory(path)
+    observables = run.observables
+    return {
+        "n_rings": run.n_rings,
+        "monomers": int(run.ring_sizes.sum()),
+        "seed": run.protocol["system"]["seed"],
+        "steps": int(observables["step"][-1]),
+        "unconverged": int(np.sum(~observables["converged"])),
+        "wall_s": float(np.sum(observables["wall_s"])),
+        "status": run.status,
+    }
+
+
+def numbers(tables, facts):
+    """(quantity, system) -> (value, run name) from the runs' tables."""
+    found = {}
+
+    def put(quantity, system, run, value):
+        if run in tables and value is not None and not _missing(value):
+            found[(quantity, system)] = (value, run)
+
+    for system in SYSTEMS:
+        run = f"fig1_compression_{system}"
+        first = tables.get(run, {}).get("branches", [])[:1]
+        if first:
+            put("Z_J, first compression", system, run, first[0]["Z_J"])
+            put("rho_J, first compression", system, run, first[0]["rho_J"])
+            put("rho_b, first compression", system, run, first[0]["rho_b"])
+        run = CYCLE_RUNS[system]
+        cycles = tables.get(run, {}).get("cycles", [])
+        if cycles:
+            head, last = cycles[0], cycles[-1]
+            put("rho_J, first cycle", system, run, head["rho_J"])
+            put("rho_b, first cycle", system, run, head["rho_b"])
+            put("rho_b - rho_J, first cycle", system, run, head["rho_b"] - head["rho_J"])
+            put("rho_J, last cycle", system, run, last["rho_J"])
+            put("rho_b, last cycle", system, run, last["rho_b"])
+            put("min dP, last cycle", system, run, last["dP_min"])
+            put("rho at min dP, last cycle", system, run, last["rho_at_dP_min"])
+            reached = list(facts[run]["status"].get("limit_cycles", {}).values())
+            count = reached[0] if reached and reached[0] > 0 else f"> {len(cycles)} (cap)"
+            put("cycles to the limit cycle", system, run, count)
+        strobe = [r for r in tables.get(run, {}).get("stroboscopic", []) if r["direction"] == 1]
+        if strobe:
+            rho_t = max(r["rho_turn"] for r in strobe)
+            last = [r for r in strobe if r["rho_turn"] == rho_t][-1]
+            put("f_b at rho_t, last two cycles", system, run, last["f_b"])
+            put("<dr^2>/<R_g^2> at rho_t, last two cycles", system, run, last["msd_over_rg2"])
+    return found
+
+
+def _missing(value):
+    return isinstance(value, float) and math.isnan(value)
+
+
+def write_numbers(found, facts, out):
+    """``numbers.csv`` and ``numbers.md``: every paper quantity and every one we measured."""
+    keys = [(q, s) for q in QUANTITIES for s in SYSTEMS if (q, s) in PAPER or (q, s) in found]
+    rows = []
+    for quantity, system in keys:
+        value, run = found.get((quantity, system), ("", ""))
+        fact = facts.get(run, {})
+        rows.append({
+            "quantity": quantity, "system": system,
+            "paper": PAPER.get((quantity, system), ""),
+            "ours": value, "run": run,
+            "size": f"{fact['n_rings']} rings, {fact['monomers']} monomers" if fact else "",
+            "seed": fact.get("seed", ""),
+        })
+    with open(out / "numbers.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    lines = ["| quantity | system | paper (N = 1000 rings) | ours | run | size, seed |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['quantity']} | {r['system']} | {_text(r['paper'])} | "
+                     f"{_text(r['ours'])} | {r['run'] or 'not run'} | "
+                     f"{r['size']}{', seed ' + str(r['seed']) if r['size'] else ''} |")
+    lines += ["", "| run | rings | monomers | seed | steps | not converged | minimizer wall (h) |",
+              "|---|---|---|---|---|---|---|"]
+    for run, fact in sorted(facts.items()):
+        lines.append(f"| {run} | {fact['n_rings']} | {fact['monomers']} | {fact['seed']} | "
+                     f"{fact['steps']} | {fact['unconverged']} | {fact['wall_s'] / 3600:.2f} |")
+    (out / "numbers.md").write_text("\n".join(lines) + "\n")
+
+
+def _text(value):
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value) if value != "" else "-"
+
+
+def draw_figures(runs, out):
+    """Run ``analysis/figN.py`` on the runs present; the commands, for the report."""
+    here = Path(__file__).parent
+    commands = []
+    for name, wanted, extra in FIGURES:
+        present = [str(runs / run) for run in wanted if (runs / run).is_dir()]
+        if not present:
+            continue
+        options = [str(runs / v) if (runs / v).is_dir() else v for v in extra]
+        if "--compare" in options and not (runs / extra[-1]).is_dir():
+            options = []
+        command = [sys.executable, str(here / f"{name}.py"), *present, *options, "--out", str(out)]
+        print(" ".join(command[1:]), flush=True)
+        subprocess.run(command, check=True)
+        commands.append(" ".join(["python", *command[1:]]))
+    return commands
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("runs", type=Path, help="folder holding the run directories")
+    p.add_argument("--out", type=Path, default=Path("docs/reproduction"))
+    p.add_argument("--skip-analysis", action="store_true",
+                   help="reuse the tables already under --out")
+    args = p.parse_args(argv)
+    tables, facts = {}, {}
+    for path in sorted(args.runs.iterdir()):
+        if not (path / "observables.csv").is_file():
+            continue
+        out = args.out / path.name
+        if args.skip_analysis:
+            facts[path.name] = _facts_from_copy(out)
+        else:
+            print(f"analyzing {path}", flush=True)
+            facts[path.name] = analyze_run(path, out)
+        tables[path.name] = {name: read_csv(out / f"{name}.csv")
+                             for name in ("branches", "cycles", "stroboscopic", "defects")}
+    found = numbers(tables, facts)
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_numbers(found, facts, args.out)
+    (args.out / "facts.json").write_text(json.dumps(facts, indent=1, default=str))
+    if not args.skip_analysis:
+        commands = draw_figures(args.runs, args.out)
+        (args.out / "commands.txt").write_text("\n".join(commands) + "\n")
+    print((args.out / "numbers.md").read_text())
+
+
+def _facts_from_copy(out):
+    return json.loads((out.parent / "facts.json").read_text())[out.name]
+
+
+if __name__ == "__main__":
+    main()
