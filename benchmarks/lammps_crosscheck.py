@@ -1,12 +1,14 @@
 """Cross-check a run's first compression against LAMMPS: same start, same boxes.
 
 LAMMPS starts from the run's quenched state (frame 0, float64 positions) and follows
-the box sides L of the run's first compression leg step by step: ``change_box ... remap``
-(affine, as the run's ``remap: affine``), then ``minimize`` to the same force
-tolerance. Each LAMMPS state is measured with the same numpy float64 observables as
-the run (P, E, Z, |F|_2), so the comparison is between two minimizers, not two
-evaluators. Before jamming both must give P ~ 0; past jamming the two minimizers land
-in different nearby minima, so P(rho) agrees statistically, not step by step.
+the box sides L of the run's first compression leg step by step, on the protocol's
+density grid (``openmm_rings.protocol.schedule.DensityGrid``: the same L_j as the run,
+the last step clipped onto the leg's target): ``change_box ... remap`` (affine, as the
+run's ``remap: affine``), then ``minimize`` to the same force tolerance. Each LAMMPS
+state is measured with the same numpy float64 observables as the run (P, E, Z,
+|F|_2), so the comparison is between two minimizers, not two evaluators. Before
+jamming both must give P ~ 0; past jamming the two minimizers land in different
+nearby minima, so P(rho) agrees statistically, not step by step.
 
 ``--styles cg,fire`` runs LAMMPS ``cg`` (the paper's minimizer) and, when a step stops
 above the tolerance (LAMMPS's line search gives up near jamming), continues that step
@@ -16,7 +18,9 @@ Usage::
 
     python benchmarks/lammps_crosscheck.py RUN_DIR --out docs/reproduction/lammps_crosscheck.csv
 
-Writes the CSV, a PNG of P(rho) beside it, and prints rho_J and Z_J of both.
+Writes the CSV, a PNG of P(rho) beside it, and prints rho_J and Z_J of both. The run
+may still be going: steps it has not reached yet get empty run columns, and
+``--merge`` later refills them from the run without running LAMMPS again.
 """
 
 import argparse
@@ -40,6 +44,8 @@ def parse(argv):
     p.add_argument("--max-steps", type=int, default=None, help="stop after this many steps")
     p.add_argument("--max-iterations", type=int, default=200000)
     p.add_argument("--jamming-pressure", type=float, default=1e-6, help="P_J")
+    p.add_argument("--merge", action="store_true",
+                   help="reuse the LAMMPS columns of --out; refill the run's columns")
     return p.parse_args(argv)
 
 
@@ -61,80 +67,114 @@ def first_above(rho, pressure, threshold):
     return float("nan"), None
 
 
-def main(argv=None):
-    args = parse(argv)
-    _lammps_environment()
+def compression_lengths(run):
+    """Box sides of the run's first compression leg on its density grid, (L_1, ... L_n)."""
+    from openmm_rings.protocol.schedule import DensityGrid
 
+    grid = DensityGrid(int(run.ring_sizes.sum()), float(run.observables["L"][0]), run.alpha)
+    target = grid.length_at_density(run._leg_targets()[0])
+    lengths, length, done = [], grid.box_length, False
+    while not done:
+        length, done = grid.next_length(length, target)
+        lengths.append(length)
+    return lengths
+
+
+def run_lammps(run, lengths, styles, max_iterations):
+    """LAMMPS states along ``lengths`` from the run's frame 0; one dict per step."""
     import numpy as np
     from lammps_rings import LammpsRings
 
     from openmm_rings.protocol.observe import state_observables
-    from openmm_rings.results import RunDirectory
 
-    run = RunDirectory(args.run_dir)
     ftol = float(run.protocol["step"]["ftol"])
-    if run.protocol["step"].get("remap", "affine") != "affine":
-        sys.exit("the cross-check follows affine remapping; this run remaps ring centres")
-    leg = run.first_compression
     frames = run.frames
     start = int(frames["frame"][np.flatnonzero(frames["step"] == 0)[0]])
     assembly = run.assembly()
-    obs = run.observables
-    rows = leg.own_rows[: args.max_steps]
-    styles = args.styles.split(",")
-
     lmp = LammpsRings(assembly, run.positions(start), run.box_length(start))
     out = []
-    t_total = time.perf_counter()
-    for row in rows:
-        lmp.scale_box(float(obs["L"][row]) / lmp.box_length)
+    for step, length in enumerate(lengths, start=1):
+        lmp.scale_box(length / lmp.box_length)
         t0 = time.perf_counter()
         used, iterations = [], 0
         for style in styles:
-            result = lmp.minimize(style, ftol=ftol, max_iterations=args.max_iterations)
+            result = lmp.minimize(style, ftol=ftol, max_iterations=max_iterations)
             used.append(style)
             iterations += result["iterations"]
             positions = lmp.positions
             evaluation = assembly.evaluate(positions, lmp.box_length)
             if evaluation.fnorm < ftol:
                 break
-        wall = time.perf_counter() - t0
         state = state_observables(assembly, positions, lmp.box_length, evaluation)
         out.append({
-            "step": int(obs["step"][row]), "rho": state["rho"], "L": lmp.box_length,
-            "P_run": float(obs["P"][row]), "P_lammps": state["P"],
-            "E_run": float(obs["E"][row]), "E_lammps": state["E"],
-            "Z_run": float(obs["Z"][row]), "Z_lammps": state["Z"],
+            "step": step, "rho": state["rho"], "L": lmp.box_length,
+            "P_lammps": state["P"], "E_lammps": state["E"], "Z_lammps": state["Z"],
             "fnorm_lammps": evaluation.fnorm, "converged_lammps": evaluation.fnorm < ftol,
             "iterations_lammps": iterations, "styles_lammps": "+".join(used),
-            "wall_s_lammps": wall,
+            "wall_s_lammps": time.perf_counter() - t0,
         })
         r = out[-1]
-        print(f"step {r['step']:5d} rho {r['rho']:.5f}  P run {r['P_run']:+.3e}"
-              f"  lammps {r['P_lammps']:+.3e}  |F| {r['fnorm_lammps']:.1e} {r['styles_lammps']}",
-              flush=True)
+        print(f"step {step:4d} rho {r['rho']:.5f}  P lammps {r['P_lammps']:+.3e}"
+              f"  |F| {r['fnorm_lammps']:.1e} {r['styles_lammps']} {r['iterations_lammps']}"
+              f" iterations {r['wall_s_lammps']:.0f} s", flush=True)
     lmp.close()
+    return out
 
+
+def add_run_columns(rows, run):
+    """Fill P_run, E_run, Z_run from the run's observables (NaN where not reached)."""
+    obs = run.observables
+    by_step = {int(s): k for k, s in enumerate(obs["step"])}
+    for r in rows:
+        k = by_step.get(int(r["step"]))
+        for name in ("P", "E", "Z"):
+            r[f"{name}_run"] = float(obs[name][k]) if k is not None else float("nan")
+
+
+def main(argv=None):
+    args = parse(argv)
+    _lammps_environment()
+
+    from openmm_rings.results import RunDirectory
+
+    run = RunDirectory(args.run_dir)
+    if run.protocol["step"].get("remap", "affine") != "affine":
+        sys.exit("the cross-check follows affine remapping; this run remaps ring centres")
+    if args.merge:
+        with open(args.out) as handle:
+            rows = [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(handle)]
+    else:
+        lengths = compression_lengths(run)[: args.max_steps]
+        rows = run_lammps(run, lengths, args.styles.split(","), args.max_iterations)
+    add_run_columns(rows, run)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with open(args.out, "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=COLUMNS)
         writer.writeheader()
-        writer.writerows(out)
+        writer.writerows(rows)
+    summary = {who: _jamming(rows, who, args.jamming_pressure) for who in ("run", "lammps")}
+    for who, (rho_j, z_j, floor) in summary.items():
+        print(f"{who:7s} rho_J = {rho_j:.5f}  Z_J = {z_j:.3f}  max|P| before rho_J = {floor:.2e}")
+    ftol = float(run.protocol["step"]["ftol"])
+    unconverged = sum(r["converged_lammps"] in (False, "False") for r in rows)
+    print(f"LAMMPS: {len(rows)} steps, {unconverged} above ftol = {ftol:g}")
+    _plot(rows, args.out.with_suffix(".png"), run.name, summary)
 
-    rho = [r["rho"] for r in out]
-    summary = {}
-    for who in ("run", "lammps"):
-        pressure = [r[f"P_{who}"] for r in out]
-        rho_j, k = first_above(rho, pressure, args.jamming_pressure)
-        z_j = out[k][f"Z_{who}"] if k is not None else float("nan")
-        below = [abs(p) for p in pressure[:k]] if k is not None else [abs(p) for p in pressure]
-        summary[who] = (rho_j, z_j, max(below, default=float("nan")))
-        print(f"{who:7s} rho_J = {rho_j:.5f}  Z_J = {z_j:.3f}  max|P| before rho_J = "
-              f"{summary[who][2]:.2e}")
-    unconverged = sum(not r["converged_lammps"] for r in out)
-    print(f"LAMMPS: {len(out)} steps, {unconverged} above ftol = {ftol:g}, "
-          f"{time.perf_counter() - t_total:.0f} s")
-    _plot(out, args.out.with_suffix(".png"), run.name, summary)
+
+def _value(text):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _jamming(rows, who, p_j):
+    """rho_J, Z_J and the largest |P| before rho_J of one column set."""
+    known = [r for r in rows if r[f"P_{who}"] == r[f"P_{who}"]]  # drop NaN
+    rho_j, k = first_above([r["rho"] for r in known], [r[f"P_{who}"] for r in known], p_j)
+    z_j = known[k][f"Z_{who}"] if k is not None else float("nan")
+    before = known[:k] if k is not None else known
+    return rho_j, z_j, max((abs(r[f"P_{who}"]) for r in before), default=float("nan"))
 
 
 def _plot(rows, path, name, summary):
