@@ -158,7 +158,7 @@ def main(argv=None):
     ftol = float(run.protocol["step"]["ftol"])
     unconverged = sum(r["converged_lammps"] in (False, "False") for r in rows)
     print(f"LAMMPS: {len(rows)} steps, {unconverged} above ftol = {ftol:g}")
-    _plot(rows, args.out.with_suffix(".png"), run.name, summary)
+    _plot(rows, args.out.with_suffix(".png"), run.name, summary, args.jamming_pressure)
 
 
 def _value(text):
@@ -177,22 +177,27 @@ def _jamming(rows, who, p_j):
     return rho_j, z_j, max((abs(r[f"P_{who}"]) for r in before), default=float("nan"))
 
 
-def _plot(rows, path, name, summary):
+def _plot(rows, path, name, summary, p_j):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     rho = [r["rho"] for r in rows]
-    fig, ax = plt.subplots(figsize=(5, 3.6), constrained_layout=True)
-    ax.plot(rho, [r["P_run"] for r in rows], "-", lw=2, color="C0",
-            label=f"openmm-rings (rho_J = {summary['run'][0]:.4f})")
-    ax.plot(rho, [r["P_lammps"] for r in rows], "--", lw=1.5, color="C3",
-            label=f"LAMMPS (rho_J = {summary['lammps'][0]:.4f})")
-    ax.set_xlabel(r"$\rho$")
-    ax.set_ylabel(r"$P$")
-    ax.set_title(f"first compression, {name}", fontsize=9)
-    ax.legend(fontsize=8, frameon=False)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
+    for ax, transform in zip(axes, (lambda p: p, abs), strict=True):
+        ax.plot(rho, [transform(r["P_run"]) for r in rows], "o-", ms=3, lw=2, color="C0",
+                label=f"openmm-rings (rho_J = {summary['run'][0]:.4f})")
+        ax.plot(rho, [transform(r["P_lammps"]) for r in rows], "s--", ms=3, lw=1.5,
+                color="C3", label=f"LAMMPS (rho_J = {summary['lammps'][0]:.4f})")
+        ax.set_xlabel(r"$\rho$")
+    axes[0].set_ylabel(r"$P$")
+    axes[0].legend(fontsize=8, frameon=False)
+    axes[1].set_yscale("log")
+    axes[1].axhline(p_j, color="grey", lw=0.8, ls=":")
+    axes[1].text(rho[0], p_j * 1.5, r"$P_J$", fontsize=8, color="grey")
+    axes[1].set_ylabel(r"$|P|$")
+    fig.suptitle(f"first compression from the same quenched state: {name}", fontsize=9)
     fig.savefig(path, dpi=150)
     print(f"wrote {path}")
 
