@@ -64,14 +64,18 @@ QUANTITIES = (
 )
 """Rows of the numbers table, in order."""
 FIGURES = (
-    ("fig1", ["fig1_compression_M0", "fig1_compression_K30", "fig1_compression_P30"], []),
+    ("fig1", [("fig1_compression_M0", "fig2_cycles_M0"),
+              ("fig1_compression_K30", "fig3_cycles_K30"),
+              ("fig1_compression_P30", "fig3_cycles_P30")], []),
     ("fig2", ["fig2_cycles_M0"], ["--compare", "fig2_cycles_M0_jammed"]),
     ("fig3", ["fig3_cycles_K30", "fig3_cycles_P30"], []),
     ("fig4", ["fig4a_alternating_K30", "fig4d_overdrive_subcycle_P30"], []),
     ("fig5", ["fig2_cycles_M0", "fig3_cycles_K30", "fig3_cycles_P30"], []),
 )
 """Figure script, its runs, extra arguments (naming runs); runs that are missing are left
-out, and a figure with none of its runs is not drawn."""
+out, and a figure with none of its runs is not drawn. A tuple of runs means the first one
+present (a cycle run starts with the same first compression as the Fig. 1 run, up to its
+rho_t)."""
 COPIED = ("protocol.yaml", "status.json", "observables.csv")
 
 
@@ -118,7 +122,7 @@ def numbers(tables, facts):
             found[(quantity, system)] = (value, run)
 
     for system in SYSTEMS:
-        run = f"fig1_compression_{system}"
+        run = _first_present_table(tables, (f"fig1_compression_{system}", CYCLE_RUNS[system]))
         first = tables.get(run, {}).get("branches", [])[:1]
         if first:
             put("Z_J, first compression", system, run, first[0]["Z_J"])
@@ -145,6 +149,10 @@ def numbers(tables, facts):
             put("f_b at rho_t, last two cycles", system, run, last["f_b"])
             put("<dr^2>/<R_g^2> at rho_t, last two cycles", system, run, last["msd_over_rg2"])
     return found
+
+
+def _first_present_table(tables, names):
+    return next((name for name in names if name in tables), None)
 
 
 def _missing(value):
@@ -194,7 +202,8 @@ def draw_figures(runs, out):
     here = Path(__file__).parent
     commands = []
     for name, wanted, extra in FIGURES:
-        present = [str(runs / run) for run in wanted if (runs / run).is_dir()]
+        chosen = [_first_present(runs, names) for names in wanted]
+        present = [str(runs / run) for run in chosen if run is not None]
         if not present:
             continue
         options = [str(runs / v) if (runs / v).is_dir() else v for v in extra]
@@ -205,6 +214,11 @@ def draw_figures(runs, out):
         subprocess.run(command, check=True)
         commands.append(" ".join(["python", *command[1:]]))
     return commands
+
+
+def _first_present(runs, names):
+    names = (names,) if isinstance(names, str) else names
+    return next((name for name in names if (runs / name).is_dir()), None)
 
 
 def main(argv=None):
