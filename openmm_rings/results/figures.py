@@ -87,8 +87,8 @@ def figure_compression(analyses):
                 cmap=LINE_CMAP,
                 linewidth=0.6,
             )
-            prefix = f"{analysis.label}: " if n > 1 else ""
-            ax.set_title(rf"{prefix}$\rho={run.frame_info(frame)['rho']:.4g}$", fontsize="small")
+            # the run is named above its pressure panel, in the same column
+            ax.set_title(rf"$\rho={run.frame_info(frame)['rho']:.4g}$", fontsize="small")
     if collection is not None:
         middle.colorbar(
             collection, ax=list(snapshot_axes), label="asphericity $a$", shrink=0.8, fraction=0.03
