@@ -51,6 +51,7 @@ QUANTITIES = (
     "Z_J, first compression",
     "rho_J, first compression",
     "rho_b, first compression",
+    "rho at max B, first compression",
     "rho_J, first cycle",
     "rho_b, first cycle",
     "rho_b - rho_J, first cycle",
@@ -128,6 +129,7 @@ def numbers(tables, facts):
             put("Z_J, first compression", system, run, first[0]["Z_J"])
             put("rho_J, first compression", system, run, first[0]["rho_J"])
             put("rho_b, first compression", system, run, first[0]["rho_b"])
+            put("rho at max B, first compression", system, run, first[0]["rho_B_max"])
         run = CYCLE_RUNS[system]
         cycles = tables.get(run, {}).get("cycles", [])
         if cycles:

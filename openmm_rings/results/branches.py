@@ -31,6 +31,7 @@ BRANCH_COLUMNS = (
     "rho_unjam",
     "rho_b",
     "B_max",
+    "rho_B_max",
     "P_max",
     "unconverged",
 )
@@ -101,7 +102,10 @@ def branch_table(observables, p_j=JAMMING_PRESSURE):
             unconverged=int(np.sum(~observables["converged"][idx[1:]])),
         )
         if len(idx) >= 2:
-            row["B_max"] = float(np.max(bulk_modulus(rho, pressure)))
+            modulus = bulk_modulus(rho, pressure)
+            row["B_max"] = float(np.max(modulus))
+            # past jamming B rises, then falls at buckling: a second estimate of rho_b
+            row["rho_B_max"] = float(rho[np.argmax(modulus)])
             if direction == 1:
                 row["rho_J"] = jamming_density(rho, pressure, p_j)
                 row["Z_J"] = z_at_jamming(rho, pressure, observables["Z"][idx], p_j)

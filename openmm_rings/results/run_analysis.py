@@ -7,7 +7,7 @@ had to skip; :func:`analyze` writes every table and figure the run allows into
 Files (each written only when the run allows it):
 
 ============================  ==========================================================
-``branches.csv``              per leg: rho_J, Z_J, rho_unjam, rho_b, B_max, ...
+``branches.csv``              per leg: rho_J, Z_J, rho_unjam, rho_b, B_max and where, ...
 ``cycles.csv``                per complete cycle: loop area, dP minimum and where
 ``limit_cycle.csv``           P at probe densities per leg, change since the last cycle
 ``stroboscopic.csv``          consecutive visits of each turning density compared

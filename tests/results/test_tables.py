@@ -27,6 +27,7 @@ def test_branch_table_recovers_jamming_buckling_and_unjamming(analysis, syntheti
             assert row["rho_b"] == pytest.approx(s.density(s.J_BUCKLE), rel=1e-14)
             # P is linear above the kink, so B = rho dP/drho peaks at rho_t: k_c rho_t.
             assert row["B_max"] == pytest.approx(s.slope(row["cycle"]) * s.density(s.J_T), rel=REL)
+            assert row["rho_B_max"] == pytest.approx(s.density(s.J_T), rel=1e-14)
             assert math.isnan(row["rho_unjam"])
         else:
             assert row["rho_unjam"] == pytest.approx(s.density(s.J_UNJAM), rel=1e-14)
