@@ -13,6 +13,7 @@ import argparse
 import csv
 import json
 import math
+import os
 import shutil
 import subprocess
 import sys
@@ -214,7 +215,8 @@ def draw_figures(runs, out):
         command = [sys.executable, str(here / f"{name}.py"), *present, *options, "--out", str(out)]
         print(" ".join(command[1:]), flush=True)
         subprocess.run(command, check=True)
-        commands.append(" ".join(["python", *command[1:]]))
+        script = os.path.relpath(command[1])  # as a user in the checkout types it
+        commands.append(" ".join(["python", script, *command[2:]]))
     return commands
 
 
