@@ -6,6 +6,8 @@
 - ``checkpoint.npz``: :func:`save_checkpoint`, :func:`load_checkpoint` (float64,
   atomic); :func:`atomic_write_text` for the resolved protocol.
 
+:mod:`.layout` names the files.
+
 Every writer that a resumed run reopens can be cut back to what a checkpoint counted:
 :meth:`TrajectoryWriter.resume` and :meth:`ObservablesWriter.resume`.
 """

@@ -27,6 +27,14 @@ from openmm_rings import io
 from openmm_rings.assembly import Assembly
 from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
+from openmm_rings.io.layout import (
+    CHECKPOINT_FILE,
+    OBSERVABLES_FILE,
+    PROTOCOL_FILE,
+    STATUS_FILE,
+    TOPOLOGY_FILE,
+    TRAJECTORY_FILE,
+)
 from openmm_rings.minimize import Minimizer
 from openmm_rings.population import RingPopulation
 from openmm_rings.protocol.minimizer_options import validate_options
@@ -36,12 +44,6 @@ from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
 from openmm_rings.protocol.schema import resolve
 from openmm_rings.protocol.step import quasistatic_step
 
-PROTOCOL_FILE = "protocol.yaml"
-TOPOLOGY_FILE = "topology.psf"
-TRAJECTORY_FILE = "trajectory.nc"
-OBSERVABLES_FILE = "observables.csv"
-CHECKPOINT_FILE = "checkpoint.npz"
-STATUS_FILE = "status.json"
 FRAME_VARIABLES = ("density", "step", "cycle", "pressure")
 
 _SYSTEM_FIELDS = {

@@ -26,17 +26,16 @@ import yaml
 
 from openmm_rings.errors import ParameterError
 from openmm_rings.io import load_checkpoint, read_frames, read_observables
+from openmm_rings.io.layout import (
+    CHECKPOINT_FILE,
+    OBSERVABLES_FILE,
+    PROTOCOL_FILE,
+    STATUS_FILE,
+    TOPOLOGY_FILE,
+    TRAJECTORY_FILE,
+)
 
 from .branches import branches
-
-# The file names of openmm_rings.protocol.runner (not imported from there, so that
-# reading a run needs neither OpenMM nor the minimizers).
-PROTOCOL_FILE = "protocol.yaml"
-TOPOLOGY_FILE = "topology.psf"
-TRAJECTORY_FILE = "trajectory.nc"
-OBSERVABLES_FILE = "observables.csv"
-CHECKPOINT_FILE = "checkpoint.npz"
-STATUS_FILE = "status.json"
 
 _CACHED_FRAMES = 8
 

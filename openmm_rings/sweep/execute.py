@@ -17,7 +17,8 @@ from pathlib import Path
 import yaml
 
 from openmm_rings.io import atomic_write_text
-from openmm_rings.protocol.runner import PROTOCOL_FILE, STATUS_FILE, Run
+from openmm_rings.io.layout import PROTOCOL_FILE, STATUS_FILE
+from openmm_rings.protocol.runner import Run
 from openmm_rings.sweep.summary import write_summary
 
 SWEEP_FILE = "sweep.yaml"

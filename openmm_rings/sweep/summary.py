@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from openmm_rings.io import read_observables
-from openmm_rings.protocol.runner import OBSERVABLES_FILE, STATUS_FILE
+from openmm_rings.io.layout import OBSERVABLES_FILE, STATUS_FILE
 from openmm_rings.results.branches import cycle_table
 
 SUMMARY_FILE = "summary.csv"
