@@ -53,13 +53,11 @@ def parse(argv):
 
 
 def _lammps_environment(args):
-    """Re-run with the venv's lib on LD_LIBRARY_PATH (LAMMPS's MPI library lives there)."""
-    lib = str(Path(sys.prefix) / "lib")
-    if args.lammps == "none" or lib in os.environ.get("LD_LIBRARY_PATH", "").split(":"):
-        return
-    env = dict(os.environ, LD_LIBRARY_PATH=":".join(
-        p for p in (lib, os.environ.get("LD_LIBRARY_PATH")) if p))
-    os.execve(sys.executable, [sys.executable, *sys.argv], env)
+    """Make LAMMPS's MPI library loadable, unless LAMMPS is not wanted."""
+    if args.lammps != "none":
+        from lammps_rings import ensure_library_path
+
+        ensure_library_path()
 
 
 def machine():

@@ -25,7 +25,6 @@ may still be going: steps it has not reached yet get empty run columns, and
 
 import argparse
 import csv
-import os
 import sys
 import time
 from pathlib import Path
@@ -47,24 +46,6 @@ def parse(argv):
     p.add_argument("--merge", action="store_true",
                    help="reuse the LAMMPS columns of --out; refill the run's columns")
     return p.parse_args(argv)
-
-
-def _lammps_environment():
-    """Re-run with the venv's lib on LD_LIBRARY_PATH (LAMMPS's MPI library lives there)."""
-    lib = str(Path(sys.prefix) / "lib")
-    if lib in os.environ.get("LD_LIBRARY_PATH", "").split(":"):
-        return
-    env = dict(os.environ, LD_LIBRARY_PATH=":".join(
-        p for p in (lib, os.environ.get("LD_LIBRARY_PATH")) if p))
-    os.execve(sys.executable, [sys.executable, *sys.argv], env)
-
-
-def first_above(rho, pressure, threshold):
-    """First density whose pressure exceeds ``threshold`` (NaN if none), and its index."""
-    for k, (r, p) in enumerate(zip(rho, pressure, strict=True)):
-        if p > threshold:
-            return r, k
-    return float("nan"), None
 
 
 def compression_lengths(run):
@@ -133,7 +114,9 @@ def add_run_columns(rows, run):
 
 def main(argv=None):
     args = parse(argv)
-    _lammps_environment()
+    from lammps_rings import ensure_library_path
+
+    ensure_library_path()
 
     from openmm_rings.results import RunDirectory
 
@@ -170,11 +153,14 @@ def _value(text):
 
 def _jamming(rows, who, p_j):
     """rho_J, Z_J and the largest |P| before rho_J of one column set."""
+    from openmm_rings.analysis import jamming_density, z_at_jamming
+
     known = [r for r in rows if r[f"P_{who}"] == r[f"P_{who}"]]  # drop NaN
-    rho_j, k = first_above([r["rho"] for r in known], [r[f"P_{who}"] for r in known], p_j)
-    z_j = known[k][f"Z_{who}"] if k is not None else float("nan")
-    before = known[:k] if k is not None else known
-    return rho_j, z_j, max((abs(r[f"P_{who}"]) for r in before), default=float("nan"))
+    rho, pressure = ([r[key] for r in known] for key in ("rho", f"P_{who}"))
+    rho_j = jamming_density(rho, pressure, p_j)
+    z_j = z_at_jamming(rho, pressure, [r[f"Z_{who}"] for r in known], p_j)
+    before = [abs(p) for r, p in zip(rho, pressure, strict=True) if not r >= rho_j]
+    return rho_j, z_j, max(before, default=float("nan"))
 
 
 def _plot(rows, path, name, summary, p_j):

@@ -9,7 +9,9 @@ Model equivalents (SPEC section 1): ``pair_style lj/cut`` at 2^(1/6) shifted,
 per distinct K, ``dimension 2`` in a thin periodic z box with ``fix enforce2d``.
 """
 
+import os
 import re
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -21,6 +23,17 @@ from openmm_rings.model import WCA_CUTOFF_FACTOR
 
 _STATS = re.compile(r"Iterations, force evaluations\s*=\s*(\d+)\s+(\d+)")
 _STOP = re.compile(r"Stopping criterion\s*=\s*(.+)")
+
+
+def ensure_library_path():
+    """Re-run this script with the venv's lib on LD_LIBRARY_PATH (LAMMPS's MPI library
+    lives there); returns at once when it is already on the path."""
+    lib = str(Path(sys.prefix) / "lib")
+    if lib in os.environ.get("LD_LIBRARY_PATH", "").split(":"):
+        return
+    env = dict(os.environ, LD_LIBRARY_PATH=":".join(
+        p for p in (lib, os.environ.get("LD_LIBRARY_PATH")) if p))
+    os.execve(sys.executable, [sys.executable, *sys.argv], env)
 
 
 class LammpsRings:
