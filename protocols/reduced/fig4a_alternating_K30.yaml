@@ -10,4 +10,4 @@ schedule:
     legs: [{to: 0.108}, {to: 0.09}]
   - repeat: 2
     legs: [{to: 0.108}, {to: 0.09}, {to: 0.125}, {to: 0.09}]
-output: {every: 5, turning_points: true, checkpoint_every: 25}
+output: {every: 1, turning_points: true, checkpoint_every: 25}

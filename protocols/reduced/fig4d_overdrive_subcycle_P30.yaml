@@ -12,4 +12,4 @@ schedule:
     legs: [{to: 0.14}, {to: 0.085}, {to: 0.11}, {to: 0.085}]
   - repeat: 1
     legs: [{to: 0.12}, {to: 0.085}]
-output: {every: 5, turning_points: true, checkpoint_every: 25}
+output: {every: 1, turning_points: true, checkpoint_every: 25}
