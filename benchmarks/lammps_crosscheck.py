@@ -53,7 +53,7 @@ def compression_lengths(run):
     from openmm_rings.protocol.schedule import DensityGrid
 
     grid = DensityGrid(int(run.ring_sizes.sum()), float(run.observables["L"][0]), run.alpha)
-    target = grid.length_at_density(run._leg_targets()[0])
+    target = grid.length_at_density(run.leg_targets[0])
     lengths, length, done = [], grid.box_length, False
     while not done:
         length, done = grid.next_length(length, target)

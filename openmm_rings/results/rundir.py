@@ -203,9 +203,12 @@ class RunDirectory:
         if self.status.get("status") == "done":
             return True
         rho = float(self.observables["rho"][leg.turning_row])
-        return any(abs(rho / target - 1.0) <= 1e-9 for target in self._leg_targets())
+        return any(abs(rho / target - 1.0) <= 1e-9 for target in self.leg_targets)
 
-    def _leg_targets(self):
+    @cached_property
+    def leg_targets(self):
+        """Target densities of the protocol's legs, in schedule order (each once, not
+        per repeat), ``[rho, ...]``."""
         targets = []
         for item in self.protocol.get("schedule", []):
             for leg in item.get("legs", [item]) if isinstance(item, dict) else []:

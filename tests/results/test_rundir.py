@@ -1,7 +1,10 @@
 """RunDirectory: legs, cycles, frames joined to their rows, density look-ups."""
 
+import shutil
+
 import numpy as np
 import pytest
+import yaml
 
 from openmm_rings.errors import ParameterError
 from openmm_rings.results import RunAnalysis, RunDirectory
@@ -105,3 +108,21 @@ def test_the_last_leg_of_a_running_run_has_not_ended(tmp_path, synthetic):
     analysis = RunAnalysis(run, grid=120)
     assert [row["cycle"] for row in analysis.cycle_rows] == [1]
     assert any("has not ended" in note for note in analysis.notes)
+
+
+def test_leg_targets_follow_the_schedule(run, synthetic):
+    expected = [synthetic.density(synthetic.J_T), synthetic.density(synthetic.J_M)] * 4
+    assert run.leg_targets == pytest.approx(expected, rel=1e-14)
+
+
+def test_leg_targets_read_repeat_blocks_once(tmp_path, cyclic_run):
+    copy = tmp_path / "run"
+    shutil.copytree(cyclic_run, copy)
+    protocol = yaml.safe_load((copy / "protocol.yaml").read_text())
+    protocol["schedule"] = [
+        {"until": {"probes": [0.1], "max_cycles": 3}, "legs": [{"to": 0.125}, {"to": 0.09}]},
+        {"to": 0.15},
+        {"repeat": 2, "legs": [{"to": 0.11}, {"to": 0.09}]},
+    ]
+    (copy / "protocol.yaml").write_text(yaml.safe_dump(protocol))
+    assert RunDirectory(copy).leg_targets == [0.125, 0.09, 0.15, 0.11, 0.09]
