@@ -9,7 +9,8 @@ properties; a property read before ``compute`` raises :class:`NotComputedError`.
 Modules: :mod:`.shape` (gyration tensor, asphericity, areas), :mod:`.contacts`
 (contact network, Z), :mod:`.voronoi` (monomer Voronoi, defects), :mod:`.strobe`
 (frame-to-frame comparisons), :mod:`.nonaffine` (D2min),
-:mod:`.branches` (per-step curves: B, rho_J, rho_b, hysteresis), :mod:`.stress`
+:mod:`.branches` (per-step curves: B, rho_J, rho_b, hysteresis,
+branch differences), :mod:`.stress`
 (monomer pressure).
 """
 
@@ -19,6 +20,7 @@ from .branches import (
     DECOMPRESSION,
     JAMMING_PRESSURE,
     Branch,
+    branch_difference,
     buckling_density,
     bulk_modulus,
     hysteresis,
@@ -69,6 +71,7 @@ __all__ = [
     "asphericity_change",
     "asphericity_susceptibility",
     "bond_length_fluctuation",
+    "branch_difference",
     "broken_bond_fraction",
     "buckling_density",
     "bulk_modulus",

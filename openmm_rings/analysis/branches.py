@@ -248,16 +248,56 @@ def hysteresis(rho_c, pressure_c, rho_d, pressure_d, rtol=1e-9):
     pressure_c = _series("pressure_c", pressure_c, rho_c.shape[0])
     rho_d = _branch(rho_d, DECOMPRESSION)[::-1]
     pressure_d = _series("pressure_d", pressure_d, rho_d.shape[0])[::-1]
-    above = np.clip(np.searchsorted(rho_d, rho_c), 1, rho_d.shape[0] - 1)
-    nearest = np.where(
-        np.abs(rho_d[above - 1] - rho_c) <= np.abs(rho_d[above] - rho_c), above - 1, above
-    )
-    matched = np.abs(rho_d[nearest] - rho_c) <= rtol * np.abs(rho_c)
+    nearest, matched = _match(rho_c, rho_d, rtol)
     if np.any(matched):
         return rho_c[matched], pressure_d[nearest[matched]] - pressure_c[matched]
     inside = (rho_c >= rho_d[0]) & (rho_c <= rho_d[-1])
     density = rho_c[inside]
     return density, np.interp(density, rho_d, pressure_d) - pressure_c[inside]
+
+
+def _match(rho, sorted_rho, rtol):
+    """For each ``rho``, the nearest sample of increasing ``sorted_rho`` (its index) and
+    whether the two agree to the relative tolerance ``rtol``."""
+    above = np.clip(np.searchsorted(sorted_rho, rho), 1, sorted_rho.shape[0] - 1)
+    nearest = np.where(
+        np.abs(sorted_rho[above - 1] - rho) <= np.abs(sorted_rho[above] - rho), above - 1, above
+    )
+    return nearest, np.abs(sorted_rho[nearest] - rho) <= rtol * np.abs(rho)
+
+
+def branch_difference(rho_a, pressure_a, rho_b, pressure_b, rtol=1e-9):
+    """Pressure difference P_b - P_a of two branches at the densities both visited.
+
+    The return-point memory test: a branch run after a perturbation (an overdrive, a
+    nested loop) against the same leg before it. Interior steps of every leg lie on
+    one density grid, so the densities are matched exactly (to ``rtol``), never
+    interpolated.
+
+    Parameters
+    ----------
+    rho_a, pressure_a : array_like, shape (n_a,)
+        The earlier branch (strictly monotonic rho, either direction).
+    rho_b, pressure_b : array_like, shape (n_b,)
+        The later branch (strictly monotonic rho, either direction).
+    rtol : float
+        Relative tolerance for two densities to be the same.
+
+    Returns
+    -------
+    density : ndarray, shape (n,)
+        The shared densities (branch a's values), increasing; empty if none.
+    delta_pressure : ndarray, shape (n,)
+        P_b - P_a at those densities (reduced units).
+    """
+    rho_a, rho_b = _branch(rho_a), _branch(rho_b)
+    pressure_a = _series("pressure_a", pressure_a, rho_a.shape[0])
+    pressure_b = _series("pressure_b", pressure_b, rho_b.shape[0])
+    order_a, order_b = np.argsort(rho_a), np.argsort(rho_b)
+    rho_a, pressure_a = rho_a[order_a], pressure_a[order_a]
+    rho_b, pressure_b = rho_b[order_b], pressure_b[order_b]
+    nearest, matched = _match(rho_a, rho_b, rtol)
+    return rho_a[matched], pressure_b[nearest[matched]] - pressure_a[matched]
 
 
 def loop_area(rho, pressure):

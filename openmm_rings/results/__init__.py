@@ -26,6 +26,8 @@ _EXPORTS = {
     "branch_table": "branches",
     "branches": "branches",
     "cycle_table": "branches",
+    "MEMORY_COLUMNS": "branches",
+    "memory_table": "branches",
     "Leg": "rundir",
     "RunDirectory": "rundir",
     "RunAnalysis": "run_analysis",

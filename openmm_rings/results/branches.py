@@ -3,13 +3,15 @@
 A branch is one leg of the schedule: all its steps share a direction. Its first
 sample is the state the leg starts from (the previous leg's last step), so
 consecutive branches share their turning sample. A cycle is one compression and the
-decompression after it (the ``cycle`` column).
+decompression after it (the ``cycle`` column). Two branches of one direction compared
+on the densities both visited test return-point memory (:func:`memory_table`).
 """
 
 import numpy as np
 
 from openmm_rings.analysis import (
     JAMMING_PRESSURE,
+    branch_difference,
     buckling_density,
     bulk_modulus,
     hysteresis,
@@ -46,6 +48,22 @@ CYCLE_COLUMNS = (
     "loop_area",
     "dP_min",
     "rho_at_dP_min",
+)
+MEMORY_COLUMNS = (
+    "branch_a",
+    "branch_b",
+    "direction",
+    "rho_start_a",
+    "rho_end_a",
+    "rho_start_b",
+    "rho_end_b",
+    "n_shared",
+    "rho_low",
+    "rho_high",
+    "dP_rms",
+    "dP_max",
+    "P_mean",
+    "relative_rms",
 )
 
 
@@ -158,4 +176,60 @@ def cycle_table(observables, p_j=JAMMING_PRESSURE):
                 "rho_at_dP_min": float(shared[at]) if at is not None else float("nan"),
             }
         )
+    return rows
+
+
+def memory_table(observables, min_shared=3):
+    """Every pair of branches of one direction compared on the densities both visited.
+
+    The memory tests of Fig. 4 ask whether a leg run after a perturbation (a larger
+    cycle, an overdrive, a nested loop) retraces the same leg before it: a small
+    ``relative_rms`` for the pair (before, after) says it does. Pairs of consecutive
+    training cycles give the scale of cycle-to-cycle change to compare with.
+
+    Parameters
+    ----------
+    observables : dict of ndarray
+    min_shared : int
+        Least number of shared densities for a pair to be listed.
+
+    Returns
+    -------
+    list of dict
+        Keys :data:`MEMORY_COLUMNS`, ``branch_a < branch_b`` (the numbering of
+        :func:`branch_table`): the shared density range, the rms and the largest
+        absolute value of dP = P_b - P_a there, the mean of |P_a| there, and
+        ``relative_rms = dP_rms / P_mean`` (NaN when P_mean is 0).
+    """
+    legs = branches(observables)
+    rho, pressure = observables["rho"], observables["P"]
+    rows = []
+    for a, (idx_a, direction, _) in enumerate(legs):
+        for b in range(a + 1, len(legs)):
+            idx_b, direction_b, _ = legs[b]
+            if direction_b != direction or len(idx_a) < 2 or len(idx_b) < 2:
+                continue
+            shared, dp = branch_difference(rho[idx_a], pressure[idx_a], rho[idx_b],
+                                           pressure[idx_b])
+            if len(shared) < min_shared:
+                continue
+            p_a = pressure[idx_a][np.isin(rho[idx_a], shared)]
+            scale = float(np.mean(np.abs(p_a)))
+            rms = float(np.sqrt(np.mean(dp**2)))
+            rows.append({
+                "branch_a": a,
+                "branch_b": b,
+                "direction": direction,
+                "rho_start_a": float(rho[idx_a][0]),
+                "rho_end_a": float(rho[idx_a][-1]),
+                "rho_start_b": float(rho[idx_b][0]),
+                "rho_end_b": float(rho[idx_b][-1]),
+                "n_shared": len(shared),
+                "rho_low": float(shared[0]),
+                "rho_high": float(shared[-1]),
+                "dP_rms": rms,
+                "dP_max": float(np.max(np.abs(dp))),
+                "P_mean": scale,
+                "relative_rms": rms / scale if scale > 0 else float("nan"),
+            })
     return rows

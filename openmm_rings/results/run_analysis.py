@@ -9,6 +9,7 @@ Files (each written only when the run allows it):
 ============================  ==========================================================
 ``branches.csv``              per leg: rho_J, Z_J, rho_unjam, rho_b, B_max and where, ...
 ``cycles.csv``                per complete cycle: loop area, dP minimum and where
+``memory.csv``                pairs of legs of one direction: rms and max dP where both ran
 ``limit_cycle.csv``           P at probe densities per leg, change since the last cycle
 ``stroboscopic.csv``          consecutive visits of each turning density compared
 ``defects.csv``               N_def and fraction of z != 6 at each frame density
@@ -34,7 +35,14 @@ from openmm_rings.analysis import JAMMING_PRESSURE
 from openmm_rings.errors import ParameterError
 
 from . import structure, tables
-from .branches import BRANCH_COLUMNS, CYCLE_COLUMNS, branch_table, cycle_table
+from .branches import (
+    BRANCH_COLUMNS,
+    CYCLE_COLUMNS,
+    MEMORY_COLUMNS,
+    branch_table,
+    cycle_table,
+    memory_table,
+)
 from .options import MAX_SERIES_FRAMES, check_densities, check_grid
 from .rundir import RunDirectory
 
@@ -116,6 +124,14 @@ class RunAnalysis:
             self.notes.append(
                 "cycles: no complete cycle (a compression followed by a decompression)"
             )
+        return rows
+
+    @cached_property
+    def memory_rows(self):
+        """:func:`.branches.memory_table` of the run (Fig. 4's return-point test)."""
+        rows = memory_table(self.run.observables)
+        if not rows:
+            self.notes.append("memory: no two legs of one direction share 3 densities")
         return rows
 
     @cached_property
@@ -209,6 +225,7 @@ class RunAnalysis:
 TABLES = (
     ("branches.csv", "branch_rows", BRANCH_COLUMNS),
     ("cycles.csv", "cycle_rows", CYCLE_COLUMNS),
+    ("memory.csv", "memory_rows", MEMORY_COLUMNS),
     ("limit_cycle.csv", "limit_cycle_rows", tables.LIMIT_CYCLE_COLUMNS),
     ("hysteresis.csv", "hysteresis_rows", tables.HYSTERESIS_COLUMNS),
     ("stroboscopic.csv", "strobe_rows", structure.STROBE_COLUMNS),

@@ -6,6 +6,7 @@ import pytest
 from openmm_rings.analysis import (
     COMPRESSION,
     DECOMPRESSION,
+    branch_difference,
     buckling_density,
     bulk_modulus,
     hysteresis,
@@ -145,6 +146,26 @@ def test_hysteresis_interpolates_when_no_density_matches(compression):
     inside = (rho_c >= rho_d.min()) & (rho_c <= rho_d.max())
     np.testing.assert_array_equal(density, rho_c[inside])
     np.testing.assert_allclose(delta, -0.5 * density, rtol=0, atol=1e-12)
+
+
+def test_branch_difference_matches_the_shared_densities(compression):
+    # A later compression over part of the grid, and a decompression over another part:
+    # both compared on exactly the densities they share. tolerance: 1e-12 absolute
+    rho_a = compression[:200]
+    rho_b = compression[50:260]
+    density, delta = branch_difference(rho_a, 4.0 * rho_a, rho_b, 4.5 * rho_b)
+    np.testing.assert_array_equal(density, compression[50:200])
+    np.testing.assert_allclose(delta, 0.5 * density, rtol=0, atol=1e-12)
+    rho_d = decompression_densities(np.sqrt(N_MONOMERS / compression[120]), 100)
+    density, delta = branch_difference(rho_a, 4.0 * rho_a, rho_d, 3.0 * rho_d)
+    np.testing.assert_array_equal(density, rho_a[21:121])
+    np.testing.assert_allclose(delta, -density, rtol=0, atol=1e-12)
+
+
+def test_branch_difference_of_disjoint_branches_is_empty(compression):
+    density, delta = branch_difference(compression[:50], compression[:50],
+                                       compression[60:], compression[60:])
+    assert density.shape == (0,) and delta.shape == (0,)
 
 
 def test_loop_area_of_an_ellipse():

@@ -12,6 +12,7 @@ from openmm_rings.results.commands import add_analyze_parser, add_render_parser
 TABLES = (
     "branches.csv",
     "cycles.csv",
+    "memory.csv",
     "limit_cycle.csv",
     "hysteresis.csv",
     "stroboscopic.csv",

@@ -47,6 +47,31 @@ def test_cycle_table_loop_area_and_pressure_difference(analysis, synthetic):
         assert row["rho_at_dP_min"] == pytest.approx(s.density(s.J_UNJAM), rel=1e-14)
 
 
+def test_memory_table_compares_legs_of_one_direction(analysis, synthetic):
+    # Compressions of cycles a < b share the grid J_M .. J_T (the first compression
+    # starts at 0): dP = (k_b - k_a)(rho - rho_kink) above the kink. Every
+    # decompression follows one curve through (rho_t, P_t(c)).
+    s = synthetic
+    rows = {(r["branch_a"], r["branch_b"]): r for r in analysis.memory_rows}
+    assert all(r["direction"] in (1, -1) for r in rows.values())
+    assert len(rows) == 6 + 6  # 4 legs of each direction: 6 pairs each
+    grid = range(s.J_M, s.J_T + 1)
+    for (a, b), row in rows.items():
+        cycle_a, cycle_b = a // 2 + 1, b // 2 + 1
+        direction = 1 if a % 2 == 0 else -1
+        assert row["direction"] == direction
+        assert row["n_shared"] == len(grid)
+        assert row["rho_low"] == pytest.approx(s.density(s.J_M), rel=1e-14)
+        assert row["rho_high"] == pytest.approx(s.density(s.J_T), rel=1e-14)
+        dp = [s.pressure(j, cycle_b, direction) - s.pressure(j, cycle_a, direction)
+              for j in grid]
+        p_a = [abs(s.pressure(j, cycle_a, direction)) for j in grid]
+        rms = math.sqrt(sum(d * d for d in dp) / len(dp))
+        assert row["dP_rms"] == pytest.approx(rms, rel=REL)
+        assert row["dP_max"] == pytest.approx(max(abs(d) for d in dp), rel=REL)
+        assert row["relative_rms"] == pytest.approx(rms / (sum(p_a) / len(p_a)), rel=REL)
+
+
 def test_limit_cycle_table_follows_each_probe(analysis, synthetic):
     s = synthetic
     high, low = s.density(s.J_T - 2), s.density(s.J_JAM + 1)
