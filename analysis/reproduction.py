@@ -4,9 +4,15 @@ Runs ``openmm-rings analyze`` on every run directory found under RUNS (named aft
 protocols in ``protocols/reduced/``: ``RUNS/fig1_compression_M0`` ...), copies each
 run's resolved protocol, status and observables next to its tables and figures, and
 writes ``numbers.csv`` and ``numbers.md``: one row per quantity the paper states, with
-the run it comes from, its size and seed. Missing runs give empty rows.
+the run it comes from, its size and seed, and the memory tests of the Fig. 4 runs (legs
+that start or end at the same density, compared where both ran). Missing runs give
+empty rows.
 
     python analysis/reproduction.py runs/reduced --out docs/reproduction
+
+With ``--keep``, runs analyzed into --out before and not under RUNS stay in the tables
+(from their copies there); a figure that needs such a run is not redrawn, and its line
+in ``commands.txt`` is kept.
 """
 
 import argparse
@@ -71,7 +77,8 @@ FIGURES = (
               ("fig1_compression_P30", "fig3_cycles_P30")], []),
     ("fig2", ["fig2_cycles_M0"], ["--compare", "fig2_cycles_M0_jammed"]),
     ("fig3", ["fig3_cycles_K30", "fig3_cycles_P30"], []),
-    ("fig4", ["fig4a_alternating_K30", "fig4d_overdrive_subcycle_P30"], []),
+    ("fig4", ["fig4a_alternating_K30", "fig4b_overdrive_K30", "fig4c_nested_P30",
+              "fig4d_overdrive_subcycle_P30"], []),
     ("fig5", ["fig2_cycles_M0", "fig3_cycles_K30", "fig3_cycles_P30"], []),
 )
 """Figure script, its runs, extra arguments (naming runs); runs that are missing are left
@@ -79,6 +86,8 @@ out, and a figure with none of its runs is not drawn. A tuple of runs means the 
 present (a cycle run starts with the same first compression as the Fig. 1 run, up to its
 rho_t)."""
 COPIED = ("protocol.yaml", "status.json", "observables.csv")
+TABLES = ("branches", "cycles", "stroboscopic", "defects", "memory")
+"""The analysis tables the numbers come from."""
 
 
 def read_csv(path):
@@ -162,8 +171,9 @@ def _missing(value):
     return isinstance(value, float) and math.isnan(value)
 
 
-def write_numbers(found, facts, out):
-    """``numbers.csv`` and ``numbers.md``: every paper quantity and every one we measured."""
+def write_numbers(found, facts, out, memory=()):
+    """``numbers.csv`` and ``numbers.md``: every paper quantity and every one we measured,
+    then the runs, then the ``memory`` rows (:func:`memory_rows`) if any."""
     keys = [(q, s) for q in QUANTITIES for s in SYSTEMS if (q, s) in PAPER or (q, s) in found]
     rows = []
     for quantity, system in keys:
@@ -191,6 +201,8 @@ def write_numbers(found, facts, out):
     for run, fact in sorted(facts.items()):
         lines.append(f"| {run} | {fact['n_rings']} | {fact['monomers']} | {fact['seed']} | "
                      f"{fact['steps']} | {fact['unconverged']} | {fact['wall_s'] / 3600:.2f} |")
+    if memory:
+        lines += _memory_lines(memory)
     (out / "numbers.md").write_text("\n".join(lines) + "\n")
 
 
@@ -200,14 +212,47 @@ def _text(value):
     return str(value) if value != "" else "-"
 
 
-def draw_figures(runs, out):
-    """Run ``analysis/figN.py`` on the runs present; the commands, for the report."""
+def memory_rows(tables):
+    """The Fig. 4 runs' legs compared with earlier legs of one direction that start or
+    end at the same density (from their ``memory.csv``), one dict per pair."""
+    rows = []
+    for run in sorted(name for name in tables if name.startswith("fig4")):
+        for r in tables[run].get("memory", []):
+            same_start = math.isclose(r["rho_start_a"], r["rho_start_b"], rel_tol=1e-9)
+            same_end = math.isclose(r["rho_end_a"], r["rho_end_b"], rel_tol=1e-9)
+            if same_start or same_end:
+                rows.append({"run": run, **r})
+    return rows
+
+
+def _memory_lines(rows):
+    lines = ["", "Memory tests: legs of one direction that start or end at the same density,",
+             "compared on the densities both ran (`memory.csv` of each run).", "",
+             "| run | leg a | leg b | densities shared | rms dP | max abs dP | mean P_a |"
+             " rms dP / mean P_a |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        leg = "{:.4g} -> {:.4g}"
+        lines.append(
+            f"| {r['run']} | {int(r['branch_a'])}: "
+            f"{leg.format(r['rho_start_a'], r['rho_end_a'])} | {int(r['branch_b'])}: "
+            f"{leg.format(r['rho_start_b'], r['rho_end_b'])} | {int(r['n_shared'])}, "
+            f"{r['rho_low']:.4g}-{r['rho_high']:.4g} | {r['dP_rms']:.3g} | {r['dP_max']:.3g} | "
+            f"{r['P_mean']:.3g} | {_text(r['relative_rms'])} |")
+    return lines
+
+
+def draw_figures(runs, out, kept=()):
+    """Run ``analysis/figN.py`` on the runs present; ``{figure: command}``, for the report.
+
+    A figure that wants one of the ``kept`` runs (analyzed before, not under ``runs``)
+    is left as it is.
+    """
     here = Path(__file__).parent
-    commands = []
+    commands = {}
     for name, wanted, extra in FIGURES:
         chosen = [_first_present(runs, names) for names in wanted]
         present = [str(runs / run) for run in chosen if run is not None]
-        if not present:
+        if not present or any(_first_present_name(kept, names) for names in wanted):
             continue
         options = [str(runs / v) if (runs / v).is_dir() else v for v in extra]
         if "--compare" in options and not (runs / extra[-1]).is_dir():
@@ -216,7 +261,7 @@ def draw_figures(runs, out):
         print(" ".join(command[1:]), flush=True)
         subprocess.run(command, check=True)
         script = os.path.relpath(command[1])  # as a user in the checkout types it
-        commands.append(" ".join(["python", script, *command[2:]]))
+        commands[name] = " ".join(["python", script, *command[2:]])
     return commands
 
 
@@ -225,14 +270,32 @@ def _first_present(runs, names):
     return next((name for name in names if (runs / name).is_dir()), None)
 
 
+def _first_present_name(kept, names):
+    names = (names,) if isinstance(names, str) else names
+    return next((name for name in names if name in kept), None)
+
+
+def _old_commands(out):
+    """``{figure: command}`` of an earlier ``commands.txt`` in ``out``."""
+    path = out / "commands.txt"
+    lines = path.read_text().splitlines() if path.is_file() else []
+    return {Path(line.split()[1]).stem: line for line in lines if line.strip()}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("runs", type=Path, help="folder holding the run directories")
     p.add_argument("--out", type=Path, default=Path("docs/reproduction"))
     p.add_argument("--skip-analysis", action="store_true",
                    help="reuse the tables already under --out")
+    p.add_argument("--keep", action="store_true",
+                   help="keep the runs analyzed into --out before that RUNS does not hold")
     args = p.parse_args(argv)
     tables, facts = {}, {}
+    kept = _kept_runs(args.runs, args.out) if args.keep else []
+    for name in kept:
+        facts[name] = _facts_from_copy(args.out / name)
+        tables[name] = _tables(args.out / name)
     for path in sorted(args.runs.iterdir()):
         if not (path / "observables.csv").is_file():
             continue
@@ -242,16 +305,29 @@ def main(argv=None):
         else:
             print(f"analyzing {path}", flush=True)
             facts[path.name] = analyze_run(path, out)
-        tables[path.name] = {name: read_csv(out / f"{name}.csv")
-                             for name in ("branches", "cycles", "stroboscopic", "defects")}
+        tables[path.name] = _tables(out)
     found = numbers(tables, facts)
     args.out.mkdir(parents=True, exist_ok=True)
-    write_numbers(found, facts, args.out)
+    write_numbers(found, facts, args.out, memory_rows(tables))
     (args.out / "facts.json").write_text(json.dumps(facts, indent=1, default=str))
     if not args.skip_analysis:
-        commands = draw_figures(args.runs, args.out)
-        (args.out / "commands.txt").write_text("\n".join(commands) + "\n")
+        commands = _old_commands(args.out) if kept else {}
+        commands.update(draw_figures(args.runs, args.out, kept))
+        ordered = [commands[name] for name, _, _ in FIGURES if name in commands]
+        (args.out / "commands.txt").write_text("\n".join(ordered) + "\n")
     print((args.out / "numbers.md").read_text())
+
+
+def _tables(out):
+    return {name: read_csv(out / f"{name}.csv") for name in TABLES}
+
+
+def _kept_runs(runs, out):
+    """Runs in ``out/facts.json`` with a folder in ``out`` and none under ``runs``."""
+    path = out / "facts.json"
+    earlier = json.loads(path.read_text()) if path.is_file() else {}
+    return sorted(name for name in earlier
+                  if (out / name).is_dir() and not (runs / name / "observables.csv").is_file())
 
 
 def _facts_from_copy(out):

@@ -1,7 +1,9 @@
 """analysis/reproduction.py on the synthetic cyclic run: the paper's rows get our numbers."""
 
 import csv
+import json
 import runpy
+import shutil
 import sys
 from pathlib import Path
 
@@ -10,14 +12,30 @@ import pytest
 SCRIPT = Path(__file__).resolve().parents[2] / "analysis" / "reproduction.py"
 
 
-def test_numbers_table_holds_the_runs_known_answers(cyclic_run, synthetic, tmp_path, monkeypatch):
-    s = synthetic
-    runs = tmp_path / "runs"
-    runs.mkdir()
-    (runs / "fig2_cycles_M0").symlink_to(cyclic_run, target_is_directory=True)
-    out = tmp_path / "report"
-    monkeypatch.setattr(sys, "argv", ["reproduction.py", str(runs), "--out", str(out)])
+def run_script(monkeypatch, *argv):
+    monkeypatch.setattr(sys, "argv", ["reproduction.py", *map(str, argv)])
     runpy.run_path(str(SCRIPT), run_name="__main__")
+
+
+def runs_folder(path, cyclic_run, *names):
+    path.mkdir()
+    for name in names:
+        (path / name).symlink_to(cyclic_run, target_is_directory=True)
+    return path
+
+
+@pytest.fixture(scope="module")
+def report(cyclic_run, tmp_path_factory):
+    """The report of one M0 cycle run (the synthetic run standing in for it)."""
+    tmp = tmp_path_factory.mktemp("reproduction")
+    runs = runs_folder(tmp / "runs", cyclic_run, "fig2_cycles_M0")
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        run_script(monkeypatch, runs, "--out", tmp / "report")
+    return tmp / "report"
+
+
+def test_numbers_table_holds_the_runs_known_answers(report, synthetic):
+    s, out = synthetic, report
     with open(out / "numbers.csv") as handle:
         rows = {(r["quantity"], r["system"]): r for r in csv.DictReader(handle)}
     # M0 has no Fig. 1 run: its first compression comes from the cycle run's first leg.
@@ -36,3 +54,28 @@ def test_numbers_table_holds_the_runs_known_answers(cyclic_run, synthetic, tmp_p
     assert (out / "fig2_cycles_M0" / "protocol.yaml").is_file()
     assert (out / "fig2.png").read_bytes().startswith(b"\x89PNG")
     assert "fig5.py" in (out / "commands.txt").read_text()
+
+
+def test_keep_adds_runs_without_losing_the_earlier_ones(report, cyclic_run, tmp_path,
+                                                         monkeypatch):
+    out = tmp_path / "report"
+    shutil.copytree(report, out)
+    before = (out / "fig2.png").read_bytes()
+    runs = runs_folder(tmp_path / "runs", cyclic_run, "fig4b_overdrive_K30")
+    run_script(monkeypatch, runs, "--out", out, "--keep")
+    with open(out / "numbers.csv") as handle:
+        rows = {(r["quantity"], r["system"]): r for r in csv.DictReader(handle)}
+    assert rows[("Z_J, first compression", "M0")]["run"] == "fig2_cycles_M0"
+    facts = json.loads((out / "facts.json").read_text())
+    assert sorted(facts) == ["fig2_cycles_M0", "fig4b_overdrive_K30"]
+    # Figures of the kept run are left alone and keep their commands; Fig. 4 is new.
+    assert (out / "fig2.png").read_bytes() == before
+    commands = (out / "commands.txt").read_text().splitlines()
+    assert [line.split()[1] for line in commands] == [
+        "analysis/fig1.py", "analysis/fig2.py", "analysis/fig4.py", "analysis/fig5.py"]
+    assert "fig4b_overdrive_K30" in commands[2]
+    assert (out / "fig4.png").read_bytes().startswith(b"\x89PNG")
+    # The memory section: 4 legs of each direction, all with the same ends: 12 pairs.
+    memory = (out / "numbers.md").read_text().split("Memory tests")[1]
+    assert sum(line.startswith("| fig4b_overdrive_K30 |") for line in memory.splitlines()) == 12
+
