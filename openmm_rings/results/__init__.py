@@ -2,14 +2,15 @@
 
 - :mod:`.rundir`: :class:`RunDirectory`, read-only access to a run, frames joined to
   their observables rows (leg, direction, cycle);
-- :mod:`.branches`: per-leg and per-cycle tables from the observables;
+- :mod:`.branches`: per-leg, per-cycle and leg-against-leg (memory) tables from the
+  observables;
 - :mod:`.tables`: limit-cycle convergence and hysteresis from the observables;
 - :mod:`.structure`: frame-level tables (stroboscopic series, defects, frame series,
   monomer stress, D2min);
 - :mod:`.run_analysis`: :class:`RunAnalysis` and :func:`analyze` (``openmm-rings
   analyze``);
-- :mod:`.plots`, :mod:`.panels`, :mod:`.figures`: drawing primitives, panels and the
-  paper's Figs. 1-5;
+- :mod:`.plots`, :mod:`.panels`, :mod:`.maps`, :mod:`.figures`: drawing primitives,
+  curve panels, configuration panels and the paper's Figs. 1-5;
 - :mod:`.snapshots`: frame snapshots and movies (``openmm-rings render``);
 - :mod:`.commands`, :mod:`.options`, :mod:`.scripts`: the subcommands and the
   per-figure scripts of ``analysis/``.

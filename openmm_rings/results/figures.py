@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 
-from . import panels
+from . import maps, panels
 from .plots import B_LABEL, LINE_CMAP, draw_rings, panel_label, unavailable
 
 DPI = 150
@@ -123,20 +123,20 @@ def figure_cycles(analysis, others=(), windows=(10, 50)):
     panels.plot_cycles_pressure(axes[0], analysis)
     axes[0].set_title(analysis.label, fontsize="medium")
     panels.plot_probe_pressure(axes[1], analysis)
-    _, first, last = panels.defect_frames(analysis)
-    shown = [f for f in (last and last[0], panels.last_top_frame(analysis)) if f is not None]
+    _, first, last = maps.defect_frames(analysis)
+    shown = [f for f in (last and last[0], maps.last_top_frame(analysis)) if f is not None]
     top_a = max([float(np.nanmax(analysis.structures(f).asphericity)) for f in shown] or [1.0])
     norm = Normalize(0.0, max(top_a, 1e-3))  # one asphericity scale for (c) and (g)
     if last is None:
         unavailable(axes[2], "no frame at a defect density")
     else:
-        panels.plot_configuration(axes[2], analysis, frame=last[0], norm=norm)
-    panels.plot_defect_map(axes[3], analysis, last)
-    panels.plot_defect_map(axes[4], analysis, first)
+        maps.plot_configuration(axes[2], analysis, frame=last[0], norm=norm)
+    maps.plot_defect_map(axes[3], analysis, last)
+    maps.plot_defect_map(axes[4], analysis, first)
     panels.plot_defect_series(axes[5], [analysis, *others])
-    panels.plot_configuration(axes[6], analysis, norm=norm)
+    maps.plot_configuration(axes[6], analysis, norm=norm)
     for ax, window in zip(axes[7:9], windows, strict=True):
-        panels.plot_rods(ax, analysis, last=window)
+        maps.plot_rods(ax, analysis, last=window)
     panels.plot_orientation_series(axes[9], analysis)
     _label_all(axes)
     return fig
@@ -154,9 +154,9 @@ def figure_stroboscopic(analyses, last=50):
         panels.plot_cycles_pressure(row[0], analysis)
         row[0].set_title(analysis.label, fontsize="medium")
         panels.plot_probe_pressure(row[1], analysis)
-        panels.plot_configuration(row[2], analysis, color="coordination")
-        panels.plot_rods(row[3], analysis, last=last)
-        panels.plot_rods(row[4], analysis, last=last, weight_by_da=True)
+        maps.plot_configuration(row[2], analysis, color="coordination")
+        maps.plot_rods(row[3], analysis, last=last)
+        maps.plot_rods(row[4], analysis, last=last, weight_by_da=True)
     _label_all(grid.ravel())
     strobe = right.subplots(3, 1, sharex=True)
     for ax, key, ylabel in zip(
@@ -199,7 +199,7 @@ def figure_hysteresis(analyses, delta_rho=None):
     for row, analysis in zip(axes, analyses, strict=True):
         panels.plot_hysteresis(row[0], analysis)
         panels.plot_stress_histograms(row[1], analysis)
-        panels.plot_d2min_maps(row[2:], analysis, delta_rho)
+        maps.plot_d2min_maps(row[2:], analysis, delta_rho)
     _label_all(axes.ravel())
     return fig
 
