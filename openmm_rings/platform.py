@@ -4,9 +4,17 @@ Platform choice follows FINDINGS.md: the CPU platform evaluates WCA forces in si
 precision and can neither reach nor verify |F| < 1e-7, so automatic choice takes the
 fastest *double-precision* platform present: CUDA, then OpenCL (``Precision=double``),
 then Reference. CPU is used only when asked for by name.
+
+OpenMM's OpenCL platform prints a warning about pocl to standard output at every
+Context creation and reinitialization, i.e. at every Verlet-list rebuild: some forty
+lines per quasistatic step, through the progress bar. :func:`openmm_quietly` passes
+it through once per process and drops the repeats.
 """
 
 import os
+import sys
+import tempfile
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +30,9 @@ POCL_BASIC_BELOW = 10_000
 """Below this many particles pocl's single-threaded ``basic`` device is faster than its
 ``pthread`` device (measured: 2x at N = 2048; ``pthread`` 1.7x faster at N = 1e5)."""
 _PRECISION_PROPERTY = {"CUDA": "Precision", "OpenCL": "Precision"}
+POCL_WARNING = "WARNING: Using an unsupported OpenCL implementation."
+"""The line OpenMM's OpenCL platform writes (``std::cout``) for every context on pocl."""
+_warned = False
 
 
 def available_platforms():
@@ -90,7 +101,45 @@ def create_context(system, integrator=None, platform=None):
     """
     chosen, properties = select_platform(platform, system.getNumParticles())
     integrator = integrator if integrator is not None else openmm.VerletIntegrator(0.001)
-    return openmm.Context(system, integrator, chosen, properties)
+    with openmm_quietly():
+        return openmm.Context(system, integrator, chosen, properties)
+
+
+@contextmanager
+def openmm_quietly():
+    """Drop repeats of :data:`POCL_WARNING` from what OpenMM writes to standard output.
+
+    OpenMM writes it with ``std::cout``, below Python, so file descriptor 1 is pointed
+    at a temporary file for the duration; on exit everything written there goes back
+    to standard output, except the warning after its first appearance in the process.
+    Where descriptor 1 cannot be redirected, output is left alone.
+    """
+    global _warned
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:
+        yield
+        return
+    with tempfile.TemporaryFile() as captured:
+        os.dup2(captured.fileno(), 1)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+            captured.seek(0)
+            text = captured.read().decode(errors="replace")
+            kept = []
+            for line in text.splitlines(keepends=True):
+                if line.startswith(POCL_WARNING):
+                    if _warned:
+                        continue
+                    _warned = True
+                kept.append(line)
+            if kept:
+                sys.stdout.write("".join(kept))
+                sys.stdout.flush()
 
 
 def set_configuration(context, positions, box_length):

@@ -30,7 +30,7 @@ from openmm_rings.minimize.integrator import (
 from openmm_rings.minimize.local import LocalMinimizer
 from openmm_rings.minimize.pairlist import NO_LIMIT, VerletPairList
 from openmm_rings.minimize.result import MinimizationResult
-from openmm_rings.platform import select_platform, set_configuration
+from openmm_rings.platform import openmm_quietly, select_platform, set_configuration
 
 METHODS = {"fire": FireMinimizer, "cg": ConjugateGradientMinimizer, "local": LocalMinimizer}
 """Method name -> minimizer class."""
@@ -251,8 +251,9 @@ class Minimizer:
         self._fresh_list = self.pairs is not None and self.context is not None
 
     def _create_context(self):
-        self.context = openmm.Context(self.system, self.method.integrator, self._platform,
-                                      self._properties)
+        with openmm_quietly():
+            self.context = openmm.Context(self.system, self.method.integrator,
+                                          self._platform, self._properties)
         if self.method_name == "local" and _is_pocl(self.context):
             raise ParameterError("method", "'local' (LocalEnergyMinimizer) crashes the process"
                                  " on OpenCL through pocl in OpenMM 8.6.1; use platform"
@@ -264,7 +265,8 @@ class Minimizer:
         """New Verlet list from positions as they are (or will be) in the context."""
         self.pairs.build(positions, box_length)
         self.pair_list_builds += 1
-        self.context.reinitialize(preserveState=True)
+        with openmm_quietly():
+            self.context.reinitialize(preserveState=True)
         self.method.set_pair_reference(positions)
         self.method.set_pair_test(1.0, self.pairs.reach(box_length))
 
