@@ -4,7 +4,7 @@
 name: fig2_cycles_M0
 system: {parameter_set: M0, n_rings: 1000, seed: 1}
 initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 100.0}
-step: {alpha: 0.9995, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000}}
+step: {alpha: 0.9995, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000, fallback: cg}}
 schedule:
   - until: {probes: [0.1, 0.11, 0.12, 0.13], tolerance: 1.0e-4, max_cycles: 100}
     legs: [{to: 0.133}, {to: 0.09}]

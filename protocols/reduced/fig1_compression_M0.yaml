@@ -4,7 +4,7 @@
 name: fig1_compression_M0_reduced
 system: {parameter_set: M0, n_rings: 25, seed: 1}
 initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 20.0}
-step: {alpha: 0.99, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000}}
+step: {alpha: 0.99, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000, fallback: cg}}
 schedule:
   - {to: 0.15}
 output: {every: 10, turning_points: true, checkpoint_every: 25}

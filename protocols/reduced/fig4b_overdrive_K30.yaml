@@ -5,7 +5,7 @@
 name: fig4b_overdrive_K30_reduced
 system: {parameter_set: K30, n_rings: 25, seed: 1}
 initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 20.0}
-step: {alpha: 0.99, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000}}
+step: {alpha: 0.99, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000, fallback: cg}}
 schedule:
   - repeat: 1
     legs: [{to: 0.125}, {to: 0.09}]

@@ -1,0 +1,37 @@
+"""The protocols shipped in protocols/ resolve, and the paper's keep the paper's criterion."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from openmm_rings.protocol import load_protocol
+from openmm_rings.sweep import load_sweep
+
+PROTOCOLS = Path(__file__).resolve().parents[2] / "protocols"
+FILES = sorted(PROTOCOLS.glob("*.yaml")) + sorted(PROTOCOLS.glob("reduced/*.yaml"))
+PAPER = [path for path in FILES if path.name.startswith("fig")]
+
+
+def test_every_figure_has_a_full_and_a_reduced_protocol():
+    full = {p.name for p in PAPER if p.parent == PROTOCOLS}
+    reduced = {p.name for p in PAPER if p.parent.name == "reduced"}
+    assert full == reduced and len(full) == 11
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(PROTOCOLS)))
+def test_shipped_protocols_resolve(path):
+    if "axes" in yaml.safe_load(path.read_text()):
+        assert load_sweep(path).runs
+    else:
+        assert load_protocol(path)["name"]
+
+
+@pytest.mark.parametrize("path", PAPER, ids=lambda p: str(p.relative_to(PROTOCOLS)))
+def test_paper_protocols_minimize_to_the_papers_criterion(path):
+    # |F| < 1e-7 (SPEC section 3); FIRE's budget, then CG's, before a step is flagged.
+    step = load_protocol(path)["step"]
+    assert step["ftol"] == 1e-7
+    assert step["minimizer"]["method"] == "fire"
+    assert step["minimizer"]["fallback"] == "cg"
+    assert step["minimizer"]["max_iterations"] >= 400_000
