@@ -4,8 +4,8 @@ Runs ``openmm-rings analyze`` on every run directory found under RUNS (named aft
 protocols in ``protocols/reduced/``: ``RUNS/fig1_compression_M0`` ...), copies each
 run's resolved protocol, status and observables next to its tables and figures, and
 writes ``numbers.csv`` and ``numbers.md``: one row per quantity the paper states, with
-the run it comes from, its size and seed, and the memory tests of the Fig. 4 runs (legs
-that start or end at the same density, compared where both ran). Missing runs give
+the run it comes from, its size and seed, and the memory tests of the Fig. 4 runs (each
+leg against the last earlier one from the same density, compared where both ran). Missing runs give
 empty rows.
 
     python analysis/reproduction.py runs/reduced --out docs/reproduction
@@ -213,21 +213,27 @@ def _text(value):
 
 
 def memory_rows(tables):
-    """The Fig. 4 runs' legs compared with earlier legs of one direction that start or
-    end at the same density (from their ``memory.csv``), one dict per pair."""
+    """Each leg of the Fig. 4 runs against the last earlier leg of its direction that
+    started at the same density (failing that, that ended at the same density), from
+    their ``memory.csv``; one dict per pair."""
     rows = []
     for run in sorted(name for name in tables if name.startswith("fig4")):
-        for r in tables[run].get("memory", []):
-            same_start = math.isclose(r["rho_start_a"], r["rho_start_b"], rel_tol=1e-9)
-            same_end = math.isclose(r["rho_end_a"], r["rho_end_b"], rel_tol=1e-9)
-            if same_start or same_end:
-                rows.append({"run": run, **r})
+        pairs = tables[run].get("memory", [])
+        for b in sorted({int(r["branch_b"]) for r in pairs}):
+            mine = [r for r in pairs if int(r["branch_b"]) == b]
+            for key in ("rho_start", "rho_end"):
+                same = [r for r in mine
+                        if math.isclose(r[key + "_a"], r[key + "_b"], rel_tol=1e-9)]
+                if same:
+                    rows.append({"run": run, **max(same, key=lambda r: r["branch_a"])})
+                    break
     return rows
 
 
 def _memory_lines(rows):
-    lines = ["", "Memory tests: legs of one direction that start or end at the same density,",
-             "compared on the densities both ran (`memory.csv` of each run).", "",
+    lines = ["", "Memory tests: each leg against the last earlier leg of its direction that",
+             "started (failing that, ended) at the same density, on the densities both ran",
+             "(every pair is in each run's `memory.csv`).", "",
              "| run | leg a | leg b | densities shared | rms dP | max abs dP | mean P_a |"
              " rms dP / mean P_a |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -75,7 +75,11 @@ def test_keep_adds_runs_without_losing_the_earlier_ones(report, cyclic_run, tmp_
         "analysis/fig1.py", "analysis/fig2.py", "analysis/fig4.py", "analysis/fig5.py"]
     assert "fig4b_overdrive_K30" in commands[2]
     assert (out / "fig4.png").read_bytes().startswith(b"\x89PNG")
-    # The memory section: 4 legs of each direction, all with the same ends: 12 pairs.
+    # The memory section: each leg after the first of its direction against the one
+    # before it; the first compression starts elsewhere (rho_0) but ends at rho_t too.
     memory = (out / "numbers.md").read_text().split("Memory tests")[1]
-    assert sum(line.startswith("| fig4b_overdrive_K30 |") for line in memory.splitlines()) == 12
+    legs = [line.split(" | ")[1:3] for line in memory.splitlines()
+            if line.startswith("| fig4b_overdrive_K30 |")]
+    assert [(a.split(":")[0], b.split(":")[0]) for a, b in legs] == [
+        ("0", "2"), ("1", "3"), ("2", "4"), ("3", "5"), ("4", "6"), ("5", "7")]
 
