@@ -51,8 +51,8 @@ def replay(path, step, **overrides):
     steps = np.asarray(run.observables["step"])
     if not 1 <= step <= int(steps[-1]):
         raise ParameterError("step", f"must be in 1 .. {int(steps[-1])}, got {step}")
-    before = [f for f in run.frames["frame"].tolist() if run.frame_info(f)["step"] == step - 1]
-    if not before or not run.has_precise_positions:
+    before = run.frames["frame"][run.frames["step"] == step - 1]
+    if not before.size or not run.has_precise_positions:
         raise ParameterError("step", f"the trajectory holds no float64 frame of step {step - 1}")
     protocol = run.protocol
     assembly = build_assembly(protocol)
@@ -66,7 +66,7 @@ def replay(path, step, **overrides):
     minimizer = Minimizer(assembly, platform=platform, **options)
     lengths = np.asarray(run.observables["L"])
     result = quasistatic_step(
-        minimizer, run.positions(before[-1]), assembly.ring_index,
+        minimizer, run.positions(int(before[-1])), assembly.ring_index,
         float(lengths[steps == step - 1][0]), float(lengths[steps == step][0]),
         remap=protocol["step"]["remap"], ftol=protocol["step"]["ftol"])
     observables = state_observables(assembly, result.positions, result.box_length,

@@ -133,7 +133,7 @@ def numbers(tables, facts):
             found[(quantity, system)] = (value, run)
 
     for system in SYSTEMS:
-        run = _first_present_table(tables, (f"fig1_compression_{system}", CYCLE_RUNS[system]))
+        run = _first((f"fig1_compression_{system}", CYCLE_RUNS[system]), tables.__contains__)
         first = tables.get(run, {}).get("branches", [])[:1]
         if first:
             put("Z_J, first compression", system, run, first[0]["Z_J"])
@@ -161,10 +161,6 @@ def numbers(tables, facts):
             put("f_b at rho_t, last two cycles", system, run, last["f_b"])
             put("<dr^2>/<R_g^2> at rho_t, last two cycles", system, run, last["msd_over_rg2"])
     return found
-
-
-def _first_present_table(tables, names):
-    return next((name for name in names if name in tables), None)
 
 
 def _missing(value):
@@ -258,7 +254,7 @@ def draw_figures(runs, out, kept=()):
     for name, wanted, extra in FIGURES:
         chosen = [_first_present(runs, names) for names in wanted]
         present = [str(runs / run) for run in chosen if run is not None]
-        if not present or any(_first_present_name(kept, names) for names in wanted):
+        if not present or any(_first(names, kept.__contains__) for names in wanted):
             continue
         options = [str(runs / v) if (runs / v).is_dir() else v for v in extra]
         if "--compare" in options and not (runs / extra[-1]).is_dir():
@@ -272,13 +268,13 @@ def draw_figures(runs, out, kept=()):
 
 
 def _first_present(runs, names):
-    names = (names,) if isinstance(names, str) else names
-    return next((name for name in names if (runs / name).is_dir()), None)
+    return _first(names, lambda name: (runs / name).is_dir())
 
 
-def _first_present_name(kept, names):
+def _first(names, test):
+    """The first of ``names`` (one name or a tuple) that passes ``test``, else None."""
     names = (names,) if isinstance(names, str) else names
-    return next((name for name in names if name in kept), None)
+    return next((name for name in names if test(name)), None)
 
 
 def _old_commands(out):
