@@ -254,7 +254,12 @@ def draw_figures(runs, out, kept=()):
     for name, wanted, extra in FIGURES:
         chosen = [_first_present(runs, names) for names in wanted]
         present = [str(runs / run) for run in chosen if run is not None]
-        if not present or any(_first(names, kept.__contains__) for names in wanted):
+        blocked = [_first(names, kept.__contains__) for names in wanted]
+        if any(blocked):
+            print(f"{name}: left as it was; no run directory for "
+                  f"{', '.join(n for n in blocked if n)}", flush=True)
+            continue
+        if not present:
             continue
         options = [str(runs / v) if (runs / v).is_dir() else v for v in extra]
         if "--compare" in options and not (runs / extra[-1]).is_dir():

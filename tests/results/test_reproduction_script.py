@@ -57,7 +57,7 @@ def test_numbers_table_holds_the_runs_known_answers(report, synthetic):
 
 
 def test_keep_adds_runs_without_losing_the_earlier_ones(report, cyclic_run, tmp_path,
-                                                         monkeypatch):
+                                                         monkeypatch, capsys):
     out = tmp_path / "report"
     shutil.copytree(report, out)
     before = (out / "fig2.png").read_bytes()
@@ -70,6 +70,7 @@ def test_keep_adds_runs_without_losing_the_earlier_ones(report, cyclic_run, tmp_
     assert sorted(facts) == ["fig2_cycles_M0", "fig4b_overdrive_K30"]
     # Figures of the kept run are left alone and keep their commands; Fig. 4 is new.
     assert (out / "fig2.png").read_bytes() == before
+    assert "fig2: left as it was; no run directory for fig2_cycles_M0" in capsys.readouterr().out
     commands = (out / "commands.txt").read_text().splitlines()
     assert [line.split()[1] for line in commands] == [
         "analysis/fig1.py", "analysis/fig2.py", "analysis/fig4.py", "analysis/fig5.py"]
