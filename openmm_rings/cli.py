@@ -71,9 +71,19 @@ def _validate(args):
 
 
 def _run(args):
-    from openmm_rings.protocol import Run
+    from openmm_rings.protocol import Run, fork
 
-    run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)
+    if args.at_step is not None and args.source is None:
+        raise ParameterError("--at-step", "needs --from RUN_DIR")
+    if args.source is not None:
+        run = fork(args.protocol, args.out, args.source, args.at_step, platform=args.platform)
+        origin = run.forked_from
+        print(
+            f"{args.out}: forked from {args.source} at step {origin['step']}; "
+            f"{run.total_steps - origin['step']} steps or fewer to go"
+        )
+    else:
+        run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)
     if run.complete:
         print(f"{args.out}: run already complete, nothing to do")
         return 0
@@ -139,7 +149,21 @@ def build_parser():
     run = commands.add_parser("run", help="run a protocol into a run directory")
     run.add_argument("protocol", help="protocol YAML file")
     run.add_argument("--out", required=True, help="run directory (must not exist unless --resume)")
-    run.add_argument("--resume", action="store_true", help="continue the run in --out")
+    start = run.add_mutually_exclusive_group()
+    start.add_argument("--resume", action="store_true", help="continue the run in --out")
+    start.add_argument(
+        "--from",
+        dest="source",
+        metavar="RUN_DIR",
+        help="fork: start at a step of RUN_DIR that shares this protocol's schedule "
+        "(system, initial, step and output must be equal)",
+    )
+    run.add_argument(
+        "--at-step",
+        type=int,
+        default=None,
+        help="with --from: the step to start from (default: the last one shared)",
+    )
     run.add_argument(
         "--platform",
         default=None,

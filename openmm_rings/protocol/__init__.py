@@ -1,5 +1,6 @@
 """Protocols: YAML schema, schedule walking, and the runner that writes a run directory."""
 
+from openmm_rings.protocol.fork import fork
 from openmm_rings.protocol.runner import Run, build_assembly, load_protocol
 from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
 from openmm_rings.protocol.schema import resolve
@@ -11,6 +12,7 @@ __all__ = [
     "Run",
     "Schedule",
     "build_assembly",
+    "fork",
     "load_protocol",
     "quasistatic_step",
     "rescale",

@@ -8,6 +8,7 @@ A run directory holds::
     observables.csv   one row per quasistatic step (columns in observe.COLUMNS)
     checkpoint.npz    double-precision state and schedule cursor, written atomically
     status.json       running / done / failed, with counts of steps and unconverged steps
+    forked_from.json  only in a run started with ``--from``: the source and step (.fork)
 
 Every step is rescale -> minimize -> verify (float64 force norm) -> observe -> write.
 Checkpoints are written every ``output.checkpoint_every`` steps and at every turning
@@ -29,6 +30,7 @@ from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
+    FORK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
     STATUS_FILE,
@@ -97,6 +99,33 @@ def build_assembly(protocol):
         raise ParameterError(f"{section}.{err.field}", str(err).split(": ", 1)[1]) from None
 
 
+def protocol_hash(protocol):
+    """SHA-256 of a resolved protocol (key order ignored), stored with checkpoints."""
+    text = yaml.safe_dump(protocol, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def adopt_seed(protocol, protocol_path, stored):
+    """Take the stored run's seed when the protocol file leaves ``system.seed`` out.
+
+    :func:`resolve` draws a fresh seed for a file without one; continuing a run (or
+    forking one) from such a file must use the seed the stored run drew.
+
+    Parameters
+    ----------
+    protocol : dict
+        The resolved protocol, changed in place.
+    protocol_path : str or Path
+        The file it was read from.
+    stored : dict
+        The resolved protocol of the run directory being continued.
+    """
+    if protocol["system"]["seed"] != stored["system"]["seed"]:
+        given = yaml.safe_load(Path(protocol_path).read_text()).get("system", {})
+        if "seed" not in (given or {}):
+            protocol["system"]["seed"] = stored["system"]["seed"]
+
+
 class Run:
     """A protocol bound to a run directory.
 
@@ -155,10 +184,7 @@ class Run:
             if not stored_path.exists():
                 raise ParameterError("--resume", f"{directory} holds no run to resume")
             stored = yaml.safe_load(stored_path.read_text())
-            if protocol["system"]["seed"] != stored["system"]["seed"]:
-                given = yaml.safe_load(Path(protocol_path).read_text()).get("system", {})
-                if "seed" not in (given or {}):
-                    protocol["system"]["seed"] = stored["system"]["seed"]
+            adopt_seed(protocol, protocol_path, stored)
             if protocol != stored:
                 raise ParameterError(
                     "--resume", f"{protocol_path} differs from the protocol stored in {stored_path}"
@@ -170,6 +196,12 @@ class Run:
                 "to continue the run in it, or choose another directory",
             )
         return cls(protocol, directory, platform)
+
+    @property
+    def forked_from(self):
+        """The origin of a forked run (``forked_from.json``: source, step), else None."""
+        path = self.directory / FORK_FILE
+        return json.loads(path.read_text()) if path.exists() else None
 
     @property
     def complete(self):
@@ -202,13 +234,14 @@ class Run:
         try:
             self._walk(state, minimizer, progress)
         except BaseException as err:
-            self._write_status(state, "failed", error=f"{type(err).__name__}: {err}")
+            error = f"{type(err).__name__}: {err}"
+            self._write_status(state["cursor"], state["unconverged"], "failed", error=error)
             raise
         finally:
             state["observables"].close()
             state["trajectory"].close()
             progress.close()
-        return self._write_status(state, "done")
+        return self._write_status(state["cursor"], state["unconverged"], "done")
 
     def _walk(self, state, minimizer, progress):
         step = self.protocol["step"]
@@ -244,12 +277,31 @@ class Run:
                 self._checkpoint(state)
                 minimizer.restart()
 
-    def _begin(self, minimizer):
+    def create(self):
+        """Start the run directory: the resolved protocol, the topology and empty tables.
+
+        Returns
+        -------
+        observables : openmm_rings.io.ObservablesWriter
+        trajectory : openmm_rings.io.TrajectoryWriter
+        """
         self.directory.mkdir(parents=True, exist_ok=True)
         io.atomic_write_text(
             self.directory / PROTOCOL_FILE, yaml.safe_dump(self.protocol, sort_keys=False)
         )
         io.write_topology(self.directory / TOPOLOGY_FILE, self.assembly.ring_sizes)
+        observables = io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS)
+        trajectory = io.TrajectoryWriter(
+            self.directory / TRAJECTORY_FILE,
+            self.assembly.n_monomers,
+            extra=FRAME_VARIABLES,
+            title=self.protocol["name"],
+            precise=self.protocol["output"]["precise_frames"],
+        )
+        return observables, trajectory
+
+    def _begin(self, minimizer):
+        observables, trajectory = self.create()
         initial = self.protocol["initial"]
         assembly = self.assembly
         positions = equilibrate(
@@ -271,14 +323,8 @@ class Run:
             "cursor": cursor,
             "positions": result.positions,
             "unconverged": int(not result.converged),
-            "observables": io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS),
-            "trajectory": io.TrajectoryWriter(
-                self.directory / TRAJECTORY_FILE,
-                assembly.n_monomers,
-                extra=FRAME_VARIABLES,
-                title=self.protocol["name"],
-                precise=self.protocol["output"]["precise_frames"],
-            ),
+            "observables": observables,
+            "trajectory": trajectory,
         }
         row = self._row(cursor, 0, 0, result)
         state["observables"].append(row)
@@ -289,7 +335,7 @@ class Run:
 
     def _restore(self):
         arrays, meta = io.load_checkpoint(self.directory / CHECKPOINT_FILE)
-        if meta["protocol_sha256"] != self._protocol_hash():
+        if meta["protocol_sha256"] != self.protocol_hash():
             raise ParameterError("--resume", "the checkpoint belongs to another protocol")
         if not np.array_equal(arrays["ring_sizes"], self.assembly.ring_sizes):
             raise RuntimeError("checkpoint rings differ from the regenerated assembly")
@@ -328,8 +374,13 @@ class Run:
         return self.grid.grid_index(cursor.box_length) in self._frame_points
 
     def _write_frame(self, state, row):
-        state["trajectory"].write(
-            state["positions"],
+        self.write_frame(state["trajectory"], state["positions"], row)
+
+    @staticmethod
+    def write_frame(trajectory, positions, row):
+        """Append the frame of one observables row (its L, step, cycle, rho and P)."""
+        trajectory.write(
+            positions,
             row["L"],
             time=row["step"],
             density=row["rho"],
@@ -341,36 +392,57 @@ class Run:
     def _checkpoint(self, state):
         rows, _ = state["observables"].flush_and_sync()
         state["trajectory"].sync()
+        self.save_checkpoint(
+            state["cursor"],
+            state["positions"],
+            rows,
+            state["trajectory"].n_frames,
+            state["unconverged"],
+        )
+
+    def save_checkpoint(self, cursor, positions, rows, frames, unconverged):
+        """Write ``checkpoint.npz`` and a ``running`` status; tables must be on disk first.
+
+        Parameters
+        ----------
+        cursor : Cursor
+            The schedule cursor after the last step taken.
+        positions : ndarray, shape (N, 3)
+            Minimized coordinates of that step, float64, reduced units.
+        rows, frames : int
+            Rows of ``observables.csv`` and frames of ``trajectory.nc`` a resume keeps.
+        unconverged : int
+            Steps so far that missed the force tolerance.
+        """
         meta = {
-            "cursor": state["cursor"].as_dict(),
+            "cursor": cursor.as_dict(),
             "rows": rows,
-            "frames": state["trajectory"].n_frames,
-            "unconverged": state["unconverged"],
-            "protocol_sha256": self._protocol_hash(),
+            "frames": frames,
+            "unconverged": unconverged,
+            "protocol_sha256": self.protocol_hash(),
         }
         io.save_checkpoint(
             self.directory / CHECKPOINT_FILE,
             {
-                "positions": state["positions"],
+                "positions": positions,
                 "ring_sizes": self.assembly.ring_sizes,
                 "ring_K": self.assembly.ring_K,
             },
             meta,
         )
-        self._write_status(state, "running")
+        self._write_status(cursor, unconverged, "running")
 
-    def _protocol_hash(self):
-        text = yaml.safe_dump(self.protocol, sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()
+    def protocol_hash(self):
+        """:func:`protocol_hash` of this run's protocol."""
+        return protocol_hash(self.protocol)
 
-    def _write_status(self, state, status, error=None):
-        cursor = state["cursor"]
+    def _write_status(self, cursor, unconverged, status, error=None):
         summary = {
             "status": status,
             "steps": cursor.step,
             "expected_steps": self.total_steps,
             "cycles": cursor.cycle,
-            "unconverged_steps": state["unconverged"],
+            "unconverged_steps": unconverged,
             "limit_cycles": cursor.converged_cycles,
             "platform": self.platform,
             "updated": time.strftime("%Y-%m-%dT%H:%M:%S%z"),

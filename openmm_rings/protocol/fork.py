@@ -1,0 +1,228 @@
+"""Forking: start a run from a step of another run whose schedule it shares.
+
+Memory protocols often share their start: Fig. 4c and 4d train the same P30 assembly
+with the same cycles and only then part. :func:`fork` spares the second run that
+work. It writes a new run directory holding what an uninterrupted run of the new
+protocol would hold after step ``n`` (the source's table rows and trajectory frames up
+to ``n``, relabelled with the new schedule's cycle and leg counters, and a checkpoint
+at ``n``), then the runner resumes it. On the same platform the result equals an
+uninterrupted run bit for bit, because a fork point is required to be
+
+- inside the *shared prefix*: every step up to ``n`` has the same box side in both
+  schedules, and ``system``, ``initial``, ``step`` and ``output`` are equal (the name
+  may differ), so both runs took the same minimizations;
+- a step after which the new run restarts its minimizer (a leg end, or a multiple of
+  ``output.checkpoint_every``), so that no minimizer state crosses it;
+- a step of which the source kept an exact (float64) frame; its wrapped positions
+  rescale exactly as the unwrapped ones would, since rescaling wraps first.
+
+Only what the source's checkpoint counted is read, so a source that is still running
+can be forked from. The directory is built under a temporary name and renamed into
+place: an interrupted fork leaves nothing a later run would trust. The new directory
+records its origin in ``forked_from.json``.
+"""
+
+import json
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from openmm_rings import io
+from openmm_rings.errors import ParameterError
+from openmm_rings.io.layout import (
+    CHECKPOINT_FILE,
+    FORK_FILE,
+    OBSERVABLES_FILE,
+    PROTOCOL_FILE,
+    TRAJECTORY_FILE,
+)
+from openmm_rings.protocol.runner import Run, adopt_seed, load_protocol, protocol_hash
+from openmm_rings.protocol.schedule import Cursor
+
+SHARED_SECTIONS = ("system", "initial", "step", "output")
+"""Protocol sections that must be equal for two runs to share steps."""
+
+
+@dataclass
+class ForkPoint:
+    """A step of the source at which the new run can start.
+
+    Attributes
+    ----------
+    step : int
+    cursor : dict
+        The new schedule's cursor after that step (:meth:`Cursor.as_dict`).
+    frame : int
+        Index of the source frame holding the step's positions.
+    """
+
+    step: int
+    cursor: dict
+    frame: int
+
+
+def shared_prefix(run, rows, frame_steps):
+    """Replay the new schedule along the source's steps; list the fork points.
+
+    Parameters
+    ----------
+    run : Run
+        The new run (not yet written).
+    rows : dict of str to ndarray
+        The source's observables, cut to the rows its checkpoint counted.
+    frame_steps : ndarray of int, shape (n_frames,)
+        The step of each source frame that holds exact positions.
+
+    Returns
+    -------
+    points : list of ForkPoint
+        In step order; the first is step 0 (the minimized initial state).
+    labels : dict of int to tuple
+        ``step -> (cycle, leg, direction)`` under the new schedule, for every step of
+        the shared prefix.
+    """
+    schedule = run.schedule
+    checkpoint_every = run.protocol["output"]["checkpoint_every"]
+    frame_of = {int(s): f for f, s in enumerate(frame_steps)}
+    cursor = schedule.start()
+    labels = {0: (0, 0, 0)}
+    points = [ForkPoint(0, cursor.as_dict(), frame_of[0])] if 0 in frame_of else []
+    for k in range(1, len(rows["step"])):
+        if cursor.done:
+            break
+        schedule.begin_step(cursor)
+        new_length, ends_leg = schedule.next_length(cursor)
+        if new_length != rows["L"][k]:
+            break
+        labels[k] = (cursor.cycle, cursor.legs_done, schedule.direction(cursor))
+        schedule.record_step(cursor, new_length, float(rows["P"][k]))
+        if ends_leg:
+            schedule.finish_leg(cursor)
+        restarts = ends_leg or k % checkpoint_every == 0 or cursor.done
+        if restarts and k in frame_of:
+            points.append(ForkPoint(k, cursor.as_dict(), frame_of[k]))
+    return points, labels
+
+
+def fork(protocol_path, directory, source, at_step=None, platform=None):
+    """Write a run directory that continues ``source`` at a shared step.
+
+    Parameters
+    ----------
+    protocol_path : str or Path
+        The new run's protocol file. Without ``system.seed`` it takes the source's.
+    directory : str or Path
+        The new run directory; must not exist or be empty.
+    source : str or Path
+        A run directory (finished or not).
+    at_step : int, optional
+        The step to fork at; by default the last fork point of the shared prefix.
+    platform : str, optional
+        Passed to the returned run.
+
+    Returns
+    -------
+    Run
+        The new run, opened for resuming; ``execute()`` takes the remaining steps.
+
+    Raises
+    ------
+    ParameterError
+        ``--from`` when the source holds no run or the protocols differ in a shared
+        section (named); ``--at-step`` when the step is no fork point (the allowed
+        ones are listed); ``--out`` when the directory is not empty.
+    """
+    source, directory = Path(source), Path(directory)
+    if not (source / CHECKPOINT_FILE).exists() or not (source / PROTOCOL_FILE).exists():
+        raise ParameterError("--from", f"{source} holds no run (no protocol.yaml or checkpoint)")
+    stored = yaml.safe_load((source / PROTOCOL_FILE).read_text())
+    protocol = load_protocol(protocol_path)
+    adopt_seed(protocol, protocol_path, stored)
+    for section in SHARED_SECTIONS:
+        if protocol[section] != stored[section]:
+            raise ParameterError(
+                "--from",
+                f"{protocol_path} and {source} differ in '{section}' "
+                f"({_difference(protocol[section], stored[section])}); a fork shares "
+                f"{', '.join(SHARED_SECTIONS)} with its source",
+            )
+    if directory.exists() and any(directory.iterdir()):
+        raise ParameterError("--out", f"{directory} exists and is not empty")
+    arrays, meta = io.load_checkpoint(source / CHECKPOINT_FILE)
+    if meta["protocol_sha256"] != protocol_hash(stored):
+        raise ParameterError("--from", f"{source}: checkpoint and protocol.yaml disagree")
+    rows = {
+        name: values[: meta["rows"]]
+        for name, values in io.read_observables(source / OBSERVABLES_FILE).items()
+    }
+    frames = io.read_frames(source / TRAJECTORY_FILE, slice(0, meta["frames"]))
+    if "positions" not in frames:
+        raise ParameterError("--from", f"{source} kept no exact frames (output.precise_frames)")
+    partial = directory.with_name(f".{directory.name}.fork-partial")
+    run = Run(protocol, partial, platform)
+    points, labels = shared_prefix(run, rows, frames["step"])
+    point = _choose(points, at_step, source)
+    if partial.exists():
+        shutil.rmtree(partial)  # an interrupted fork of ours; never trusted
+    _write(run, point, rows, labels, frames, source, meta["protocol_sha256"])
+    if directory.exists():
+        directory.rmdir()
+    partial.rename(directory)
+    return Run.open(protocol_path, directory, resume=True, platform=platform)
+
+
+def _choose(points, at_step, source):
+    allowed = [p.step for p in points]
+    if not allowed:
+        raise ParameterError("--from", f"{source} shares no step with the protocol")
+    if at_step is None:
+        return points[-1]
+    if at_step not in allowed:
+        raise ParameterError(
+            "--at-step",
+            f"must be a step of {source} that the schedules share, that ends a leg or "
+            f"a checkpoint interval, and that has an exact frame; allowed: "
+            f"{', '.join(map(str, allowed))}, got {at_step}",
+        )
+    return points[allowed.index(at_step)]
+
+
+def _write(run, point, rows, labels, frames, source, source_hash):
+    n = point.step
+    observables, trajectory = run.create()
+    columns = list(rows)
+    with observables, trajectory:
+        for k in range(n + 1):
+            row = {name: rows[name][k] for name in columns}
+            row["cycle"], row["leg"], row["direction"] = labels[k]
+            observables.append(row)
+        kept = np.flatnonzero(frames["step"] <= n)
+        for f in kept:
+            k = int(frames["step"][f])
+            row = {"L": frames["box_length"][f], "rho": frames["density"][f], "step": k}
+            row.update(cycle=labels[k][0], P=frames["pressure"][f])
+            run.write_frame(trajectory, frames["positions"][f], row)
+        trajectory.sync()
+        n_rows, _ = observables.flush_and_sync()
+    cursor = Cursor(**point.cursor)
+    unconverged = int(np.count_nonzero(~rows["converged"][: n + 1]))
+    run.save_checkpoint(cursor, frames["positions"][point.frame], n_rows, len(kept), unconverged)
+    origin = {
+        "source": str(source.resolve()),
+        "source_protocol_sha256": source_hash,
+        "step": n,
+        "rows": n_rows,
+        "frames": int(len(kept)),
+        "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+    }
+    io.atomic_write_text(run.directory / FORK_FILE, json.dumps(origin, indent=2))
+
+
+def _difference(new, old):
+    keys = sorted(set(new) | set(old))
+    changed = [k for k in keys if new.get(k) != old.get(k)]
+    return ", ".join(f"{k}: {new.get(k)!r} here, {old.get(k)!r} there" for k in changed)

@@ -1,0 +1,138 @@
+"""Forking a run: equal to an uninterrupted run, and strict about what it shares."""
+
+import json
+
+import numpy as np
+import pytest
+
+from openmm_rings.cli import main
+from openmm_rings.io import read_frames, read_observables
+from openmm_rings.protocol import Run, fork, load_protocol
+from openmm_rings.protocol.observe import COLUMNS
+
+from .conftest import TINY
+
+COMPARED = [c for c in COLUMNS if c != "wall_s"]
+
+# Same start and first cycle as TINY (to 0.60, then 0.5 <-> 0.6), then a different
+# ending: compression to 0.65 where TINY decompresses again. Steps 0-39 are shared.
+BRANCH = TINY.replace(
+    "  - repeat: 2\n    legs: [{to: 0.5}, {to: 0.6}]\n",
+    "  - repeat: 1\n    legs: [{to: 0.5}, {to: 0.6}]\n  - to: 0.65\n",
+)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """The TINY source run, BRANCH run uninterrupted, and BRANCH forked from the source."""
+    root = tmp_path_factory.mktemp("fork")
+    (root / "tiny.yaml").write_text(TINY)
+    (root / "branch.yaml").write_text(BRANCH)
+    assert main(["run", str(root / "tiny.yaml"), "--out", str(root / "source")]) == 0
+    assert main(["run", str(root / "branch.yaml"), "--out", str(root / "whole")]) == 0
+    assert (
+        main(["run", str(root / "branch.yaml"), "--out", str(root / "fork"), "--from",
+              str(root / "source")])
+        == 0
+    )
+    return root
+
+
+def _last_shared_step(root):
+    """Last step at which TINY and BRANCH have the same box side (independent of fork)."""
+    a = read_observables(root / "source" / "observables.csv")["L"]
+    b = read_observables(root / "whole" / "observables.csv")["L"]
+    n = min(len(a), len(b))
+    return int(np.flatnonzero(a[:n] != b[:n])[0]) - 1
+
+
+def test_fork_equals_an_uninterrupted_run(runs):
+    forked = read_observables(runs / "fork" / "observables.csv")
+    whole = read_observables(runs / "whole" / "observables.csv")
+    for column in COMPARED:
+        np.testing.assert_array_equal(forked[column], whole[column], err_msg=column)
+    a = read_frames(runs / "fork" / "trajectory.nc")
+    b = read_frames(runs / "whole" / "trajectory.nc")
+    assert set(a) == set(b)
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+    status = json.loads((runs / "fork" / "status.json").read_text())
+    assert status["status"] == "done" and status["steps"] == len(whole["step"]) - 1
+
+
+def test_fork_starts_at_the_last_shared_leg_end_and_records_it(runs):
+    origin = json.loads((runs / "fork" / "forked_from.json").read_text())
+    shared = _last_shared_step(runs)
+    assert origin["step"] == shared  # the end of the shared cycle is a leg end
+    assert origin["source"] == str((runs / "source").resolve())
+    assert origin["rows"] == shared + 1
+    obs = read_observables(runs / "fork" / "observables.csv")
+    assert obs["leg"][shared] != obs["leg"][shared + 1]
+    assert not (runs / ".fork.fork-partial").exists()
+    assert Run.open(runs / "branch.yaml", runs / "fork", resume=True).forked_from == origin
+
+
+def test_fork_reads_only_what_the_source_checkpoint_counted(runs, tmp_path):
+    table = runs / "source" / "observables.csv"
+    text = table.read_text()
+    bogus = text.splitlines()[-1].replace("True", "False")
+    try:
+        table.write_text(text + bogus + "\n" + "0.1,0.2")  # a later row and a torn line
+        run = fork(runs / "branch.yaml", tmp_path / "again", runs / "source", at_step=20)
+    finally:
+        table.write_text(text)
+    assert run.forked_from["step"] == 20
+    copied = read_observables(tmp_path / "again" / "observables.csv")
+    assert len(copied["step"]) == 21 and copied["converged"].all()
+
+
+def test_at_step_must_be_a_fork_point(runs, tmp_path, capsys):
+    out = tmp_path / "f"
+    argv = ["run", str(runs / "branch.yaml"), "--out", str(out), "--from", str(runs / "source")]
+    assert main(argv + ["--at-step", "3"]) == 2  # no frame, no checkpoint at step 3
+    err = capsys.readouterr().err
+    # Fork points: shared steps that end a leg or a checkpoint interval (4) and were kept
+    # as frames (every 5, the 0.55 density, turning points).
+    shared = _last_shared_step(runs)
+    legs = read_observables(runs / "source" / "observables.csv")["leg"]
+    ends = set(np.flatnonzero(np.diff(legs) != 0)) | {0}
+    kept = set(read_frames(runs / "source" / "trajectory.nc")["step"].tolist())
+    points = [k for k in range(shared + 1) if k in kept and (k in ends or k % 4 == 0)]
+    assert "--at-step" in err and f"allowed: {', '.join(map(str, points))}, got 3" in err
+    assert main(argv + ["--at-step", str(shared + 1)]) == 2  # past the shared prefix
+    assert not out.exists() and not (tmp_path / ".f.fork-partial").exists()
+    assert main(["run", str(runs / "branch.yaml"), "--out", str(out), "--at-step", "0"]) == 2
+    assert "needs --from" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "section"),
+    [
+        ("n_rings: 4", "n_rings: 5", "system"),
+        ("alpha: 0.99", "alpha: 0.98", "step"),
+        ("every: 5", "every: 4", "output"),
+    ],
+)
+def test_fork_refuses_a_protocol_that_differs_in_a_shared_section(
+    runs, tmp_path, capsys, old, new, section
+):
+    other = tmp_path / "other.yaml"
+    other.write_text(BRANCH.replace(old, new))
+    argv = ["run", str(other), "--out", str(tmp_path / "f"), "--from", str(runs / "source")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "--from" in err and f"differ in '{section}'" in err
+
+
+def test_fork_needs_a_run_directory(runs, tmp_path, capsys):
+    argv = ["run", str(runs / "branch.yaml"), "--out", str(tmp_path / "f"), "--from", str(tmp_path)]
+    assert main(argv) == 2
+    assert "holds no run" in capsys.readouterr().err
+
+
+def test_fork_of_the_source_protocol_itself_copies_a_finished_run(runs, tmp_path):
+    run = fork(runs / "tiny.yaml", tmp_path / "copy", runs / "source")
+    last = read_observables(runs / "source" / "observables.csv")["step"][-1]
+    assert run.forked_from["step"] == last
+    assert run.execute()["status"] == "done"
+    assert load_protocol(runs / "tiny.yaml") == load_protocol(tmp_path / "copy" / "protocol.yaml")
