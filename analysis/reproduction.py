@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from openmm_rings.io.layout import FORK_FILE
 from openmm_rings.results import RunDirectory
 from openmm_rings.results.run_analysis import analyze
 
@@ -86,6 +87,8 @@ out, and a figure with none of its runs is not drawn. A tuple of runs means the 
 present (a cycle run starts with the same first compression as the Fig. 1 run, up to its
 rho_t)."""
 COPIED = ("protocol.yaml", "status.json", "observables.csv")
+COPIED_IF_PRESENT = (FORK_FILE,)
+"""Copied when the run has them (a run started with ``--from``)."""
 TABLES = ("branches", "cycles", "stroboscopic", "defects", "memory")
 """The analysis tables the numbers come from."""
 
@@ -111,6 +114,9 @@ def analyze_run(path, out):
     analyze(path, out=out)
     for name in COPIED:
         shutil.copy2(path / name, out / name)
+    for name in COPIED_IF_PRESENT:
+        if (path / name).exists():
+            shutil.copy2(path / name, out / name)
     run = RunDirectory(path)
     observables = run.observables
     return {
