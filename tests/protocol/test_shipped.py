@@ -14,9 +14,12 @@ PAPER = [path for path in FILES if path.name.startswith("fig")]
 
 
 def test_every_figure_has_a_full_and_a_reduced_protocol():
-    full = {p.name for p in PAPER if p.parent == PROTOCOLS}
-    reduced = {p.name for p in PAPER if p.parent.name == "reduced"}
-    assert full == reduced and len(full) == 11
+    full = {p.stem for p in PAPER if p.parent == PROTOCOLS}
+    reduced = {p.stem for p in PAPER if p.parent.name == "reduced"}
+    assert full <= reduced and len(full) == 11
+    # Reduced-only variants (other training lengths) are named after their full protocol.
+    for stem in reduced - full:
+        assert any(stem.startswith(f"{name}_") for name in full), stem
 
 
 @pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(PROTOCOLS)))
