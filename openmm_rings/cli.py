@@ -2,10 +2,13 @@
 
 Exit codes: 0 success, 1 runtime failure, 2 bad input (the message names the field),
 3 a run that finished with steps that did not reach the force tolerance (flagged in
-observables.csv).
+observables.csv), 130 interrupted (Ctrl-C, or SIGTERM from a batch scheduler at its time
+limit): the run directory's ``status.json`` then says ``failed`` with the reason, and
+``--resume`` continues from the last checkpoint.
 """
 
 import argparse
+import signal
 import sys
 from pathlib import Path
 
@@ -84,6 +87,7 @@ def _run(args):
         )
     else:
         run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)
+    signal.signal(signal.SIGTERM, _interrupt)
     if run.complete:
         print(f"{args.out}: run already complete, nothing to do")
         return 0
@@ -115,6 +119,10 @@ def _sweep(args):
         f"{counts['failed']} failed; summary in {args.out}/summary.csv"
     )
     return 0 if counts["done"] == len(rows) else 1
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(signal.Signals(signum).name)
 
 
 def build_parser():
@@ -202,6 +210,15 @@ def main(argv=None):
     except ParameterError as err:
         print(f"openmm-rings: error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as err:
+        reason = f" by {err}" if str(err) else ""
+        if args.command == "run":
+            reason += (
+                f"; continue from the last checkpoint with: openmm-rings run "
+                f"{args.protocol} --out {args.out} --resume"
+            )
+        print(f"openmm-rings: interrupted{reason}", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

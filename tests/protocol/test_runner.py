@@ -72,7 +72,8 @@ def test_pressure_is_tiny_before_jamming_and_rises_after(finished_run):
     assert np.all(np.diff(obs["P"][onset : np.flatnonzero(first)[-1] + 1]) > 0)
 
 
-def test_sigkill_and_resume_gives_identical_observables(tiny_protocol, tmp_path, finished_run):
+@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finished_run, signum):
     out = tmp_path / "killed"
     command = [
         sys.executable,
@@ -83,17 +84,25 @@ def test_sigkill_and_resume_gives_identical_observables(tiny_protocol, tmp_path,
         "--out",
         str(out),
     ]
-    process = subprocess.Popen(command, stderr=subprocess.DEVNULL)
+    process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
     table = out / "observables.csv"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
         if table.exists() and table.read_text().count("\n") > 20:
             break
         time.sleep(0.02)
-    os.kill(process.pid, signal.SIGKILL)
-    process.wait()
+    os.kill(process.pid, signum)
+    _, stderr = process.communicate()
     killed_rows = table.read_text().count("\n") - 1
     assert 0 < killed_rows < 54
+    status = json.loads((out / "status.json").read_text())
+    if signum == signal.SIGTERM:
+        # A batch scheduler's SIGTERM: exit 130, the status says why, the message says how on.
+        assert process.returncode == 130
+        assert status["status"] == "failed" and "SIGTERM" in status["error"]
+        assert "interrupted by SIGTERM" in stderr and "--resume" in stderr
+    else:
+        assert process.returncode == -signal.SIGKILL and status["status"] == "running"
     assert subprocess.run(command + ["--resume"], stderr=subprocess.DEVNULL).returncode == 0
     resumed = read_observables(table)
     reference = read_observables(finished_run / "observables.csv")
