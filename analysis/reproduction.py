@@ -78,8 +78,8 @@ FIGURES = (
               ("fig1_compression_P30", "fig3_cycles_P30")], []),
     ("fig2", ["fig2_cycles_M0"], ["--compare", "fig2_cycles_M0_jammed"]),
     ("fig3", ["fig3_cycles_K30", "fig3_cycles_P30"], []),
-    ("fig4", ["fig4a_alternating_K30", "fig4b_overdrive_K30", "fig4c_nested_P30",
-              "fig4d_overdrive_subcycle_P30"], []),
+    ("fig4", ["fig4a_alternating_K30", "fig4b_overdrive_K30", "fig4b_overdrive_K30_train2",
+              "fig4c_nested_P30", "fig4d_overdrive_subcycle_P30"], []),
     ("fig5", ["fig2_cycles_M0", "fig3_cycles_K30", "fig3_cycles_P30"], []),
 )
 """Figure script, its runs, extra arguments (naming runs); runs that are missing are left

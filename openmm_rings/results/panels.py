@@ -203,6 +203,7 @@ def plot_defect_series(ax, analyses, rho=None):
         unavailable(ax, "no defect series")
         return None
     cycle_axis(ax)
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # a count of rings
     ax.set_ylabel(r"$N_\mathrm{def}$")
     ax.legend(fontsize="x-small")
     return ax

@@ -27,7 +27,7 @@ step:
     segment: 8
     max_iterations: 400000
     refinements: 3
-    fallback: null
+    fallback: cg
     dt_start: 0.002
     dt_max: 0.02
     dt_min: null
