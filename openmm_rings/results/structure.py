@@ -152,7 +152,7 @@ class FrameStructures:
     def __init__(self, run, grid=None):
         self.run = run
         self.grid = int(grid) if grid is not None else default_grid(run.observables["L"].max())
-        self._voronoi = GridVoronoi(grid=self.grid)
+        self._voronoi = GridVoronoi(grid=self.grid, workers=-1)  # same labels, all cores
         self._cache = {}
 
     def __call__(self, frame, keep=True):

@@ -159,3 +159,12 @@ def test_results_before_compute_raise(voronoi):
 def test_grid_size_is_validated():
     with pytest.raises(ValueError, match="grid"):
         GridVoronoi(grid=1.5)
+
+
+def test_grid_labels_do_not_depend_on_the_number_of_threads(disordered_packing):
+    frame = disordered_packing
+    args = (frame.positions, frame.ring_index, frame.box_length)
+    serial = GridVoronoi(grid=GRID, workers=1).compute(*args)
+    threaded = GridVoronoi(grid=GRID, workers=-1).compute(*args)
+    np.testing.assert_array_equal(threaded.labels, serial.labels)
+    np.testing.assert_array_equal(threaded.neighbors, serial.neighbors)
