@@ -50,6 +50,7 @@ def _validate(args):
     import yaml
 
     from openmm_rings.protocol import Run, load_protocol
+    from openmm_rings.protocol.fork import plan_fork
     from openmm_rings.sweep import load_sweep
 
     try:
@@ -64,12 +65,24 @@ def _validate(args):
             f"{', '.join(sweep.axes)}, at most {sum(steps)} steps in all."
         )
         return 0
+    if args.at_step is not None and args.source is None:
+        raise ParameterError("--at-step", "needs --from RUN_DIR")
     run = Run(load_protocol(args.protocol), directory=".")
     assembly = run.assembly
     print(
         f"{args.protocol}: valid. {assembly.topology.n_rings} rings, {assembly.n_monomers} "
         f"monomers, rho_0 = {assembly.density:.5f}, at most {run.total_steps} steps."
     )
+    if args.source is not None:
+        plan = plan_fork(args.protocol, args.source, at_step=args.at_step)
+        shared, counted = max(plan.labels), len(plan.rows["step"]) - 1
+        steps = ", ".join(str(p.step) for p in plan.points)
+        print(
+            f"--from {args.source}: shares {shared} of the {counted} steps its checkpoint "
+            f"counts; possible starts: {steps}. "
+            f"A fork starts at step {plan.point.step}, "
+            f"{run.total_steps - plan.point.step} steps or fewer to go."
+        )
     return 0
 
 
@@ -152,6 +165,13 @@ def build_parser():
         "validate", help="check a protocol or sweep file, run nothing"
     )
     validate.add_argument("protocol", help="protocol or sweep YAML file")
+    validate.add_argument(
+        "--from",
+        dest="source",
+        metavar="RUN_DIR",
+        help="also check a fork of RUN_DIR (as run --from would start it) and list its steps",
+    )
+    validate.add_argument("--at-step", type=int, default=None, help="with --from: the step")
     validate.set_defaults(handler=_validate)
 
     run = commands.add_parser("run", help="run a protocol into a run directory")

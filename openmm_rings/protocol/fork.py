@@ -108,6 +108,80 @@ def shared_prefix(run, rows, frame_steps):
     return points, labels
 
 
+@dataclass
+class ForkPlan:
+    """What :func:`fork` would do: the new run, the source's data and the chosen point.
+
+    Attributes
+    ----------
+    run : Run
+        The new run, bound to the directory it would be built in.
+    source : pathlib.Path
+    source_hash : str
+        SHA-256 of the source's protocol.
+    points : list of ForkPoint
+        Every step the new run could start from, in order.
+    point : ForkPoint
+        The chosen one.
+    rows, labels, frames
+        The source's observables and frames (cut to its checkpoint) and the new
+        schedule's labels of the shared steps (:func:`shared_prefix`).
+    """
+
+    run: Run
+    source: Path
+    source_hash: str
+    points: list
+    point: ForkPoint
+    rows: dict
+    labels: dict
+    frames: dict
+
+
+def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None):
+    """Check a fork of ``source`` by a protocol and choose its step; write nothing.
+
+    Parameters are those of :func:`fork`.
+
+    Returns
+    -------
+    ForkPlan
+
+    Raises
+    ------
+    ParameterError
+        As :func:`fork`, except for the ``--out`` check.
+    """
+    source = Path(source)
+    if not (source / CHECKPOINT_FILE).exists() or not (source / PROTOCOL_FILE).exists():
+        raise ParameterError("--from", f"{source} holds no run (no protocol.yaml or checkpoint)")
+    stored = yaml.safe_load((source / PROTOCOL_FILE).read_text())
+    protocol = load_protocol(protocol_path)
+    adopt_seed(protocol, protocol_path, stored)
+    for section in SHARED_SECTIONS:
+        if protocol[section] != stored[section]:
+            raise ParameterError(
+                "--from",
+                f"{protocol_path} and {source} differ in '{section}' "
+                f"({_difference(protocol[section], stored[section])}); a fork shares "
+                f"{', '.join(SHARED_SECTIONS)} with its source",
+            )
+    _, meta = io.load_checkpoint(source / CHECKPOINT_FILE)
+    if meta["protocol_sha256"] != protocol_hash(stored):
+        raise ParameterError("--from", f"{source}: checkpoint and protocol.yaml disagree")
+    rows = {
+        name: values[: meta["rows"]]
+        for name, values in io.read_observables(source / OBSERVABLES_FILE).items()
+    }
+    frames = io.read_frames(source / TRAJECTORY_FILE, slice(0, meta["frames"]))
+    if "positions" not in frames:
+        raise ParameterError("--from", f"{source} kept no exact frames (output.precise_frames)")
+    run = Run(protocol, directory, platform)
+    points, labels = shared_prefix(run, rows, frames["step"])
+    point = _choose(points, at_step, source)
+    return ForkPlan(run, source, meta["protocol_sha256"], points, point, rows, labels, frames)
+
+
 def fork(protocol_path, directory, source, at_step=None, platform=None):
     """Write a run directory that continues ``source`` at a shared step.
 
@@ -136,39 +210,14 @@ def fork(protocol_path, directory, source, at_step=None, platform=None):
         section (named); ``--at-step`` when the step is no fork point (the allowed
         ones are listed); ``--out`` when the directory is not empty.
     """
-    source, directory = Path(source), Path(directory)
-    if not (source / CHECKPOINT_FILE).exists() or not (source / PROTOCOL_FILE).exists():
-        raise ParameterError("--from", f"{source} holds no run (no protocol.yaml or checkpoint)")
-    stored = yaml.safe_load((source / PROTOCOL_FILE).read_text())
-    protocol = load_protocol(protocol_path)
-    adopt_seed(protocol, protocol_path, stored)
-    for section in SHARED_SECTIONS:
-        if protocol[section] != stored[section]:
-            raise ParameterError(
-                "--from",
-                f"{protocol_path} and {source} differ in '{section}' "
-                f"({_difference(protocol[section], stored[section])}); a fork shares "
-                f"{', '.join(SHARED_SECTIONS)} with its source",
-            )
+    directory = Path(directory)
     if directory.exists() and any(directory.iterdir()):
         raise ParameterError("--out", f"{directory} exists and is not empty")
-    arrays, meta = io.load_checkpoint(source / CHECKPOINT_FILE)
-    if meta["protocol_sha256"] != protocol_hash(stored):
-        raise ParameterError("--from", f"{source}: checkpoint and protocol.yaml disagree")
-    rows = {
-        name: values[: meta["rows"]]
-        for name, values in io.read_observables(source / OBSERVABLES_FILE).items()
-    }
-    frames = io.read_frames(source / TRAJECTORY_FILE, slice(0, meta["frames"]))
-    if "positions" not in frames:
-        raise ParameterError("--from", f"{source} kept no exact frames (output.precise_frames)")
     partial = directory.with_name(f".{directory.name}.fork-partial")
-    run = Run(protocol, partial, platform)
-    points, labels = shared_prefix(run, rows, frames["step"])
-    point = _choose(points, at_step, source)
+    plan = plan_fork(protocol_path, source, partial, at_step, platform)
     if partial.exists():
         shutil.rmtree(partial)  # an interrupted fork of ours; never trusted
-    _write(run, point, rows, labels, frames, source, meta["protocol_sha256"])
+    _write(plan)
     if directory.exists():
         directory.rmdir()
     partial.rename(directory)
@@ -191,7 +240,8 @@ def _choose(points, at_step, source):
     return points[allowed.index(at_step)]
 
 
-def _write(run, point, rows, labels, frames, source, source_hash):
+def _write(plan):
+    run, point, rows, labels, frames = plan.run, plan.point, plan.rows, plan.labels, plan.frames
     n = point.step
     observables, trajectory = run.create()
     columns = list(rows)
@@ -212,8 +262,8 @@ def _write(run, point, rows, labels, frames, source, source_hash):
     unconverged = int(np.count_nonzero(~rows["converged"][: n + 1]))
     run.save_checkpoint(cursor, frames["positions"][point.frame], n_rows, len(kept), unconverged)
     origin = {
-        "source": str(source.resolve()),
-        "source_protocol_sha256": source_hash,
+        "source": str(plan.source.resolve()),
+        "source_protocol_sha256": plan.source_hash,
         "step": n,
         "rows": n_rows,
         "frames": int(len(kept)),

@@ -136,3 +136,17 @@ def test_fork_of_the_source_protocol_itself_copies_a_finished_run(runs, tmp_path
     assert run.forked_from["step"] == last
     assert run.execute()["status"] == "done"
     assert load_protocol(runs / "tiny.yaml") == load_protocol(tmp_path / "copy" / "protocol.yaml")
+
+
+def test_validate_from_lists_the_fork_points_and_writes_nothing(runs, tmp_path, capsys,
+                                                                monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    argv = ["validate", str(runs / "branch.yaml"), "--from", str(runs / "source")]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    shared = _last_shared_step(runs)
+    total = len(read_observables(runs / "source" / "observables.csv")["step"]) - 1
+    assert f"shares {shared} of the {total} steps" in out
+    assert f"A fork starts at step {shared}," in out
+    assert main(argv + ["--at-step", "3"]) == 2
+    assert list(tmp_path.iterdir()) == [] and list(runs.glob(".*fork-partial")) == []
