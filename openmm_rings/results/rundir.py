@@ -11,6 +11,10 @@ them: the rows of one leg, with the state the leg starts from prepended, so that
 turning point (the last row of a leg) is also the first sample of the next leg. A
 frame belongs to the leg of its own row only, so every frame is in exactly one leg.
 
+A run is read as of its last checkpoint: rows and frames written after it (by a run that
+is still going, or was killed) are left out, as a resume would cut them, so a running run
+can be analysed while it runs.
+
 Densities are matched to within half a grid step: interior steps lie on the grid
 L_j = L_0 alpha^j, so |ln(rho / rho_target)| <= |ln alpha| picks at most one step
 of a leg (rho ~ L^-2 moves by 2 |ln alpha| per step in log scale).
@@ -129,8 +133,26 @@ class RunDirectory:
 
     @cached_property
     def observables(self):
-        """Columns of ``observables.csv``: dict of (n_rows,) arrays, ``step`` order."""
-        return read_observables(self.path / OBSERVABLES_FILE)
+        """Columns of ``observables.csv``: dict of (n_rows,) arrays, ``step`` order.
+
+        Only the rows the checkpoint counts: a run that is still going (or was killed)
+        may have written rows past its last checkpoint, which a resume cuts away.
+        """
+        table = read_observables(self.path / OBSERVABLES_FILE)
+        rows = self._counted.get("rows")
+        return table if rows is None else {name: v[:rows] for name, v in table.items()}
+
+    @cached_property
+    def _checkpoint_record(self):
+        """(arrays, metadata) of ``checkpoint.npz``, or (None, {}) without one."""
+        path = self.path / CHECKPOINT_FILE
+        return load_checkpoint(path) if path.is_file() else (None, {})
+
+    @property
+    def _counted(self):
+        """``rows`` and ``frames`` the checkpoint counts (empty without a checkpoint)."""
+        meta = self._checkpoint_record[1]
+        return {key: meta[key] for key in ("rows", "frames") if key in meta}
 
     @property
     def n_rows(self):
@@ -139,8 +161,7 @@ class RunDirectory:
 
     @cached_property
     def _checkpoint(self):
-        path = self.path / CHECKPOINT_FILE
-        return load_checkpoint(path)[0] if path.is_file() else None
+        return self._checkpoint_record[0]
 
     @cached_property
     def ring_sizes(self):
@@ -300,10 +321,11 @@ class RunDirectory:
             return empty
         import netCDF4
 
+        counted = slice(self._counted.get("frames"))
         with netCDF4.Dataset(self.path / TRAJECTORY_FILE) as dataset:
             dataset.set_auto_mask(False)
-            steps = np.asarray(dataset.variables["step"][:], dtype=np.int64)
-            box = np.asarray(dataset.variables["box_length"][:], dtype=np.float64)
+            steps = np.asarray(dataset.variables["step"][counted], dtype=np.int64)
+            box = np.asarray(dataset.variables["box_length"][counted], dtype=np.float64)
         table_steps = self.observables["step"]
         where = np.clip(np.searchsorted(table_steps, steps), 0, len(table_steps) - 1)
         rows = np.where(table_steps[where] == steps, where, -1)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
+from openmm_rings import io
 from openmm_rings.errors import ParameterError
 from openmm_rings.results import RunAnalysis, RunDirectory
 
@@ -126,3 +127,21 @@ def test_leg_targets_read_repeat_blocks_once(tmp_path, cyclic_run):
     ]
     (copy / "protocol.yaml").write_text(yaml.safe_dump(protocol))
     assert RunDirectory(copy).leg_targets == [0.125, 0.09, 0.15, 0.11, 0.09]
+
+
+def test_a_running_run_is_read_as_of_its_checkpoint(cyclic_run, tmp_path):
+    # A run still going has rows and frames past its last checkpoint; they are not read.
+    copy = tmp_path / "running"
+    shutil.copytree(cyclic_run, copy)
+    whole = RunDirectory(cyclic_run)
+    arrays, meta = io.load_checkpoint(copy / "checkpoint.npz")
+    rows = whole.n_rows // 2
+    frames = int(np.searchsorted(whole.frames["step"], rows))  # frames of steps < rows
+    io.save_checkpoint(copy / "checkpoint.npz", arrays, {**meta, "rows": rows, "frames": frames})
+    with open(copy / "observables.csv", "a") as handle:
+        handle.write("1,2,3")  # a torn line past the checkpoint too
+    running = RunDirectory(copy)
+    assert running.n_rows == rows
+    np.testing.assert_array_equal(running.observables["P"], whole.observables["P"][:rows])
+    assert running.n_frames == frames and running.frames["step"].max() < rows
+    np.testing.assert_array_equal(running.positions(frames - 1), whole.positions(frames - 1))
