@@ -6,7 +6,7 @@
 - ``checkpoint.npz``: :func:`save_checkpoint`, :func:`load_checkpoint` (float64,
   atomic); :func:`atomic_write_text` for the resolved protocol.
 
-:mod:`.layout` names the files.
+:mod:`.layout` names the files; :func:`run_lock` keeps a second process out of a run.
 
 Every writer that a resumed run reopens can be cut back to what a checkpoint counted:
 :meth:`TrajectoryWriter.resume` and :meth:`ObservablesWriter.resume`.
@@ -14,19 +14,23 @@ Every writer that a resumed run reopens can be cut back to what a checkpoint cou
 
 from openmm_rings.io.atomic import atomic_write_text
 from openmm_rings.io.checkpoint import load_checkpoint, save_checkpoint
+from openmm_rings.io.lock import RunLocked, is_locked, run_lock
 from openmm_rings.io.observables import ObservablesWriter, read_observables
 from openmm_rings.io.topology import load_topology, ring_bonds, write_topology
 from openmm_rings.io.trajectory import TrajectoryWriter, read_frames, truncate_frames
 
 __all__ = [
     "ObservablesWriter",
+    "RunLocked",
     "TrajectoryWriter",
     "atomic_write_text",
+    "is_locked",
     "load_checkpoint",
     "load_topology",
     "read_frames",
     "read_observables",
     "ring_bonds",
+    "run_lock",
     "save_checkpoint",
     "truncate_frames",
     "write_topology",

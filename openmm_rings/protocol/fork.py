@@ -36,6 +36,7 @@ from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
     FORK_FILE,
+    LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
     TRAJECTORY_FILE,
@@ -211,7 +212,7 @@ def fork(protocol_path, directory, source, at_step=None, platform=None):
         ones are listed); ``--out`` when the directory is not empty.
     """
     directory = Path(directory)
-    if directory.exists() and any(directory.iterdir()):
+    if directory.exists() and any(p.name != LOCK_FILE for p in directory.iterdir()):
         raise ParameterError("--out", f"{directory} exists and is not empty")
     partial = directory.with_name(f".{directory.name}.fork-partial")
     plan = plan_fork(protocol_path, source, partial, at_step, platform)
@@ -219,7 +220,7 @@ def fork(protocol_path, directory, source, at_step=None, platform=None):
         shutil.rmtree(partial)  # an interrupted fork of ours; never trusted
     _write(plan)
     if directory.exists():
-        directory.rmdir()
+        shutil.rmtree(directory)  # empty, or holding only a lock file
     partial.rename(directory)
     return Run.open(protocol_path, directory, resume=True, platform=platform)
 

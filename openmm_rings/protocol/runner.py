@@ -31,6 +31,7 @@ from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
     FORK_FILE,
+    LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
     STATUS_FILE,
@@ -189,7 +190,7 @@ class Run:
                 raise ParameterError(
                     "--resume", f"{protocol_path} differs from the protocol stored in {stored_path}"
                 )
-        elif directory.exists() and any(directory.iterdir()):
+        elif directory.exists() and any(p.name != LOCK_FILE for p in directory.iterdir()):
             raise ParameterError(
                 "--out",
                 f"{directory} exists and is not empty; pass --resume "
@@ -209,19 +210,40 @@ class Run:
         status = self.directory / STATUS_FILE
         return status.exists() and json.loads(status.read_text()).get("status") == "done"
 
-    def execute(self, progress=None):
+    def execute(self, progress=None, lock=True):
         """Run (or continue) the protocol to its end.
 
         Parameters
         ----------
         progress : Progress, optional
             Defaults to a :class:`Progress` on stderr.
+        lock : bool
+            Hold the run directory's lock (:func:`openmm_rings.io.run_lock`) while
+            running; False only for a caller that holds it already.
 
         Returns
         -------
         dict
             The final status (also in ``status.json``).
+
+        Raises
+        ------
+        ParameterError
+            ``--out``, when another process is running in the directory.
         """
+        if not lock:
+            return self._execute(progress)
+        try:
+            with io.run_lock(self.directory, wait=False):
+                return self._execute(progress)
+        except io.RunLocked:
+            raise ParameterError(
+                "--out",
+                f"{self.directory} is being run by another process (it holds "
+                f"{self.directory / LOCK_FILE}); wait for it to end or stop it first",
+            ) from None
+
+    def _execute(self, progress):
         progress = progress if progress is not None else Progress(self.total_steps)
         minimizer = Minimizer(
             self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]

@@ -8,21 +8,18 @@ times) and the new attempt resumes. A task that raises is retried ``retries`` ti
 Re-running the sweep command skips finished runs and resumes unfinished ones.
 """
 
-import fcntl
 import json
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 import yaml
 
-from openmm_rings.io import atomic_write_text
+from openmm_rings.io import atomic_write_text, run_lock
 from openmm_rings.io.layout import PROTOCOL_FILE, STATUS_FILE
 from openmm_rings.protocol.runner import Run
 from openmm_rings.sweep.summary import write_summary
 
 SWEEP_FILE = "sweep.yaml"
-LOCK_FILE = ".lock"
 
 
 class _Silent:
@@ -36,17 +33,6 @@ class _Silent:
 
     def close(self):
         """Nothing to close."""
-
-
-@contextmanager
-def _locked(directory):
-    directory.mkdir(parents=True, exist_ok=True)
-    with open(directory / LOCK_FILE, "w") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def run_task(protocol, directory, platform=None):
@@ -66,14 +52,14 @@ def run_task(protocol, directory, platform=None):
         The run's final status.
     """
     directory = Path(directory)
-    with _locked(directory):
+    with run_lock(directory):
         stored = directory / PROTOCOL_FILE
         if stored.exists() and yaml.safe_load(stored.read_text()) != protocol:
             raise RuntimeError(f"{stored} holds another protocol; refusing to mix runs")
         run = Run(protocol, directory, platform)
         if run.complete:
             return json.loads((directory / STATUS_FILE).read_text())
-        return run.execute(progress=_Silent())
+        return run.execute(progress=_Silent(), lock=False)
 
 
 def make_client(cluster, scheduler=None, workers=None):

@@ -1,13 +1,12 @@
 """The sweep summary: one row per run with its parameters, status and headline results."""
 
 import csv
-import fcntl
 import json
 from pathlib import Path
 
 import numpy as np
 
-from openmm_rings.io import read_observables
+from openmm_rings.io import is_locked, read_observables
 from openmm_rings.io.layout import OBSERVABLES_FILE, STATUS_FILE
 from openmm_rings.results.branches import cycle_table
 
@@ -19,21 +18,8 @@ def run_status(directory):
     """``done``, ``failed``, ``running`` (in progress or resumable) or ``pending``."""
     status_file = Path(directory) / STATUS_FILE
     if not status_file.exists():
-        return "running" if _locked(directory) else "pending"
+        return "running" if is_locked(directory) else "pending"
     return json.loads(status_file.read_text())["status"]
-
-
-def _locked(directory):
-    lock = Path(directory) / ".lock"
-    if not lock.exists():
-        return False
-    with open(lock) as handle:
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            return True
-        fcntl.flock(handle, fcntl.LOCK_UN)
-    return False
 
 
 def headline(directory):

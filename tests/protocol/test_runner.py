@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from openmm_rings.cli import main
-from openmm_rings.io import read_frames, read_observables
+from openmm_rings.io import is_locked, read_frames, read_observables, run_lock
 from openmm_rings.protocol import Run, load_protocol
 from openmm_rings.protocol.observe import COLUMNS
 
@@ -181,3 +181,14 @@ def test_validate_reports_steps(tiny_protocol, capsys):
 def test_run_object_counts_steps(tiny_protocol, tmp_path):
     run = Run(load_protocol(tiny_protocol), tmp_path / "x")
     assert run.total_steps == 53 and not (tmp_path / "x").exists()
+
+
+def test_a_second_process_cannot_run_in_a_locked_directory(tiny_protocol, tmp_path, capsys):
+    out = tmp_path / "locked"
+    with run_lock(out):  # another open of the lock file: as good as another process
+        assert is_locked(out)
+        assert main(["run", str(tiny_protocol), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and "being run by another process" in err
+    assert [p.name for p in out.iterdir()] == [".lock"]  # nothing else was written
+    assert not is_locked(out)
