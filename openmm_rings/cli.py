@@ -126,12 +126,53 @@ def _sweep(args):
         return 0
     with make_client(cluster, scheduler=args.scheduler, workers=args.workers) as client:
         rows = run_sweep(sweep, args.out, client, platform=args.platform)
-    counts = {s: sum(r["status"] == s for r in rows) for s in ("done", "running", "failed")}
+    counts = {s: sum(r["status"] == s for r in rows) for s in ("done", "failed")}
+    unfinished = len(rows) - counts["done"] - counts["failed"]
     print(
-        f"{args.out}: {counts['done']} done, {counts['running']} unfinished, "
+        f"{args.out}: {counts['done']} done, {unfinished} unfinished, "
         f"{counts['failed']} failed; summary in {args.out}/summary.csv"
     )
     return 0 if counts["done"] == len(rows) else 1
+
+
+def _status(args):
+    import json
+
+    from openmm_rings.io import load_checkpoint, read_observables
+    from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE, PROTOCOL_FILE, STATUS_FILE
+    from openmm_rings.sweep.summary import run_status
+
+    bad = 0
+    for directory in map(Path, args.runs):
+        if not (directory / OBSERVABLES_FILE).is_file():
+            print(f"{directory}: not a run directory (no {OBSERVABLES_FILE})", file=sys.stderr)
+            bad += 1
+            continue
+        state = run_status(directory)
+        stored = directory / STATUS_FILE
+        status = json.loads(stored.read_text()) if stored.exists() else {}
+        rows = read_observables(directory / OBSERVABLES_FILE)
+        line = f"{directory}: {state}"
+        if len(rows["step"]):
+            line += (
+                f", step {rows['step'][-1]}/{status.get('expected_steps', '?')}, "
+                f"cycle {rows['cycle'][-1]}, rho {rows['rho'][-1]:.5f}, P {rows['P'][-1]:.3e}, "
+                f"{int((~rows['converged']).sum())} not converged"
+            )
+        if state != "done" and (directory / CHECKPOINT_FILE).exists():
+            meta = load_checkpoint(directory / CHECKPOINT_FILE)[1]
+            line += f", checkpoint at step {meta['cursor']['step']}"
+        if "updated" in status:
+            line += f", updated {status['updated']}"
+        if state == "failed" and "error" in status:
+            line += f" ({status['error']})"
+        if state in ("failed", "stopped"):
+            line += (
+                f"; resume: openmm-rings run {directory / PROTOCOL_FILE} --out {directory} "
+                "--resume"
+            )
+        print(line)
+    return 2 if bad else 0
 
 
 def _interrupt(signum, frame):
@@ -199,6 +240,12 @@ def build_parser():
         "double-precision platform present)",
     )
     run.set_defaults(handler=_run)
+
+    status = commands.add_parser(
+        "status", help="the state of run directories: running, stopped, done, failed"
+    )
+    status.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run directories")
+    status.set_defaults(handler=_status)
 
     sweep = commands.add_parser("sweep", help="run a sweep of protocols on Dask")
     sweep.add_argument("sweep", help="sweep YAML file")

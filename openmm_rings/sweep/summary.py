@@ -11,15 +11,25 @@ from openmm_rings.io.layout import OBSERVABLES_FILE, STATUS_FILE
 from openmm_rings.results.branches import cycle_table
 
 SUMMARY_FILE = "summary.csv"
-STATUSES = ("done", "running", "failed", "pending")
 
 
 def run_status(directory):
-    """``done``, ``failed``, ``running`` (in progress or resumable) or ``pending``."""
+    """The state of a run directory.
+
+    Returns
+    -------
+    str
+        ``done``; ``failed`` (stopped by an error or a signal; resumable); ``running``
+        (a process holds the directory's lock); ``stopped`` (``status.json`` says
+        running but no process holds the lock: killed, resumable); ``pending``
+        (nothing started).
+    """
     status_file = Path(directory) / STATUS_FILE
+    locked = is_locked(directory)
     if not status_file.exists():
-        return "running" if is_locked(directory) else "pending"
-    return json.loads(status_file.read_text())["status"]
+        return "running" if locked else "pending"
+    status = json.loads(status_file.read_text())["status"]
+    return "stopped" if status == "running" and not locked else status
 
 
 def headline(directory):

@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -192,3 +193,25 @@ def test_a_second_process_cannot_run_in_a_locked_directory(tiny_protocol, tmp_pa
     assert "--out" in err and "being run by another process" in err
     assert [p.name for p in out.iterdir()] == [".lock"]  # nothing else was written
     assert not is_locked(out)
+
+
+def test_status_tells_running_stopped_and_done_apart(finished_run, tmp_path, capsys):
+    assert main(["status", str(finished_run)]) == 0
+    assert f"{finished_run}: done, step 53/53, cycle 3" in capsys.readouterr().out
+    # status.json says running but nobody holds the lock: a killed run.
+    stopped = tmp_path / "stopped"
+    shutil.copytree(finished_run, stopped)
+    status = json.loads((stopped / "status.json").read_text())
+    (stopped / "status.json").write_text(json.dumps({**status, "status": "running"}))
+    assert main(["status", str(stopped)]) == 0
+    out = capsys.readouterr().out
+    resume = f"openmm-rings run {stopped}/protocol.yaml --out {stopped} --resume"
+    assert f"{stopped}: stopped" in out and resume in out
+    with run_lock(stopped):
+        assert main(["status", str(stopped)]) == 0
+        assert f"{stopped}: running" in capsys.readouterr().out
+    # The printed command resumes it (the stored protocol is its own protocol file).
+    assert main(resume.split()[1:]) == 0
+    assert main(["status", str(stopped), str(tmp_path)]) == 2
+    captured = capsys.readouterr()
+    assert f"{stopped}: done" in captured.out and "not a run directory" in captured.err
