@@ -33,6 +33,16 @@ from openmm_rings.results.run_analysis import analyze
 
 SYSTEMS = ("M0", "K30", "P30")
 CYCLE_RUNS = {"M0": "fig2_cycles_M0", "K30": "fig3_cycles_K30", "P30": "fig3_cycles_P30"}
+FIRST_COMPRESSION_RUNS = {
+    "M0": ("fig1_compression_M0", "fig2_cycles_M0", "fig2_cycles_M0_jammed"),
+    "K30": ("fig1_compression_K30", "fig3_cycles_K30", "fig4a_alternating_K30",
+            "fig4b_overdrive_K30"),
+    "P30": ("fig1_compression_P30", "fig3_cycles_P30", "fig4c_nested_P30",
+            "fig4d_overdrive_subcycle_P30"),
+}
+"""Runs whose first compression is the same (same system, seed and grid; bit-identical
+where compared), in order of preference; the rattler counts need a frame at rho_J, which
+only the memory runs (a frame per step) keep."""
 PAPER = {
     ("Z_J, first compression", "M0"): 3.334,
     ("Z_J, first compression", "K30"): 3.435,
@@ -60,6 +70,8 @@ QUANTITIES = (
     "rho_J, first compression",
     "rho_b, first compression",
     "rho at max B, first compression",
+    "rattlers at rho_J, first compression",
+    "Z_J without rattlers, first compression",
     "rho_J, first cycle",
     "rho_b, first cycle",
     "rho_b - rho_J, first cycle",
@@ -89,7 +101,7 @@ rho_t)."""
 COPIED = ("protocol.yaml", "status.json", "observables.csv")
 COPIED_IF_PRESENT = (FORK_FILE,)
 """Copied when the run has them (a run started with ``--from``)."""
-TABLES = ("branches", "cycles", "stroboscopic", "defects", "memory")
+TABLES = ("branches", "cycles", "stroboscopic", "defects", "memory", "jamming")
 """The analysis tables the numbers come from."""
 
 
@@ -146,6 +158,15 @@ def numbers(tables, facts):
             put("rho_J, first compression", system, run, first[0]["rho_J"])
             put("rho_b, first compression", system, run, first[0]["rho_b"])
             put("rho at max B, first compression", system, run, first[0]["rho_B_max"])
+        counted = [
+            (name, row) for name in FIRST_COMPRESSION_RUNS[system]
+            for row in tables.get(name, {}).get("jamming", [])[:1]
+            if row["leg"] == 0 and row["frame"] >= 0
+        ]
+        if counted:
+            name, row = counted[0]
+            put("rattlers at rho_J, first compression", system, name, row["rattlers_2"])
+            put("Z_J without rattlers, first compression", system, name, row["Z_2"])
         run = CYCLE_RUNS[system]
         cycles = tables.get(run, {}).get("cycles", [])
         if cycles:

@@ -30,7 +30,13 @@ from .branches import (
     unjamming_density,
     z_at_jamming,
 )
-from .contacts import WCA_CUTOFF, contact_numbers, mean_contact_number, ring_contacts
+from .contacts import (
+    WCA_CUTOFF,
+    contact_numbers,
+    load_bearing,
+    mean_contact_number,
+    ring_contacts,
+)
 from .nonaffine import d2min
 from .shape import (
     RingShape,
@@ -76,6 +82,7 @@ __all__ = [
     "buckling_density",
     "bulk_modulus",
     "contact_numbers",
+    "load_bearing",
     "d2min",
     "gyration_tensors",
     "hysteresis",

@@ -89,3 +89,41 @@ def mean_contact_number(pairs, n_rings):
         Z (dimensionless).
     """
     return float(contact_numbers(pairs, n_rings).sum() / n_rings)
+
+
+def load_bearing(pairs, n_rings, min_contacts=2):
+    """Rings left after rattlers are removed, recursively.
+
+    A ring with fewer than ``min_contacts`` contacts cannot be held in place by its
+    neighbours (a rattler); removing it can leave a neighbour with too few, so rings are
+    removed until every ring left has at least ``min_contacts`` contacts among the rings
+    left (the ``min_contacts``-core of the contact network). The paper and SPEC count
+    rattlers in Z; this is the count that jamming studies of disks usually quote.
+
+    Parameters
+    ----------
+    pairs : array_like of int, shape (M, 2)
+        Contacting ring pairs, as returned by :func:`ring_contacts`.
+    n_rings : int
+    min_contacts : int
+        Fewest contacts of a load-bearing ring (2: a ring held by two opposite forces
+        counts; 3: d + 1, the rattler criterion for frictionless disks in 2-D).
+
+    Returns
+    -------
+    kept : ndarray of bool, shape (n_rings,)
+        The load-bearing rings.
+    z : float
+        Their mean number of contacts with each other, 2 M' / n' (nan if none is left).
+    """
+    pairs = as_pairs(pairs)
+    kept = np.ones(n_rings, dtype=bool)
+    while True:
+        inside = pairs[kept[pairs[:, 0]] & kept[pairs[:, 1]]]
+        counts = np.bincount(inside.ravel(), minlength=n_rings)
+        loose = kept & (counts < min_contacts)
+        if not loose.any():
+            break
+        kept &= ~loose
+    z = 2.0 * len(inside) / kept.sum() if kept.any() else float("nan")
+    return kept, float(z)

@@ -34,7 +34,7 @@ import numpy as np
 from openmm_rings.analysis import JAMMING_PRESSURE
 from openmm_rings.errors import ParameterError
 
-from . import structure, tables
+from . import jamming, structure, tables
 from .branches import (
     BRANCH_COLUMNS,
     CYCLE_COLUMNS,
@@ -145,6 +145,11 @@ class RunAnalysis:
         return self._keep(tables.limit_cycle_table(self.run, self.probes))
 
     @cached_property
+    def jamming_rows(self):
+        """:func:`.jamming.jamming_contact_table`: the contact network at each rho_J."""
+        return self._keep(jamming.jamming_contact_table(self.run, self.p_j))
+
+    @cached_property
     def hysteresis_rows(self):
         """:func:`.tables.hysteresis_table` of the last complete cycle."""
         return self._keep(tables.hysteresis_table(self.run))
@@ -228,6 +233,7 @@ TABLES = (
     ("memory.csv", "memory_rows", MEMORY_COLUMNS),
     ("limit_cycle.csv", "limit_cycle_rows", tables.LIMIT_CYCLE_COLUMNS),
     ("hysteresis.csv", "hysteresis_rows", tables.HYSTERESIS_COLUMNS),
+    ("jamming.csv", "jamming_rows", jamming.JAMMING_COLUMNS),
     ("stroboscopic.csv", "strobe_rows", structure.STROBE_COLUMNS),
     ("defects.csv", "defect_rows", structure.DEFECT_COLUMNS),
     ("frame_series.csv", "frame_series_rows", structure.FRAME_SERIES_COLUMNS),

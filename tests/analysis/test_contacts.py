@@ -6,6 +6,7 @@ import pytest
 from openmm_rings.analysis import (
     WCA_CUTOFF,
     contact_numbers,
+    load_bearing,
     mean_contact_number,
     ring_contacts,
 )
@@ -76,3 +77,27 @@ def test_cutoff_must_be_below_half_the_box(build):
     frame = row_of_rings(build, [1.0])
     with pytest.raises(ValueError, match="cutoff"):
         ring_contacts(frame.positions, frame.ring_index, frame.box_length, cutoff=30.0)
+
+
+# Contact graphs: a triangle 0-1-2 with a pendant ring 3 on ring 0, a chain 4-5-6 hanging
+# from ring 2, and ring 7 alone.
+GRAPH = [(0, 1), (1, 2), (0, 2), (0, 3), (2, 4), (4, 5), (5, 6)]
+
+
+def test_rattlers_are_removed_recursively():
+    kept, z = load_bearing(GRAPH, 8, min_contacts=2)
+    # 3 and 6 have one contact; once 6 goes, 5 has one, then 4: only the triangle stays.
+    np.testing.assert_array_equal(np.flatnonzero(kept), [0, 1, 2])
+    assert z == 2.0
+    assert mean_contact_number(GRAPH, 8) == pytest.approx(14 / 8)
+
+
+def test_load_bearing_with_three_contacts_and_without_any_core():
+    k4 = [(i, j) for i in range(4) for j in range(i + 1, 4)] + [(3, 4), (4, 5)]
+    kept, z = load_bearing(k4, 6, min_contacts=3)
+    np.testing.assert_array_equal(np.flatnonzero(kept), [0, 1, 2, 3])
+    assert z == 3.0
+    kept, z = load_bearing([(0, 1), (1, 2), (2, 3)], 4, min_contacts=2)  # a chain
+    assert not kept.any() and np.isnan(z)
+    kept, z = load_bearing(np.zeros((0, 2), dtype=int), 3)
+    assert not kept.any() and np.isnan(z)

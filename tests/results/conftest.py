@@ -20,6 +20,7 @@ like the runner keeps them: the initial state, every ``every`` steps, the steps 
 the frame densities and every turning point.
 """
 
+import textwrap
 from types import SimpleNamespace
 
 import numpy as np
@@ -254,3 +255,25 @@ def synthetic():
 def cyclic_run(tmp_path_factory, synthetic):
     """A 4-cycle synthetic run with frames at two densities and at every turning point."""
     return synthetic.write_run(tmp_path_factory.mktemp("runs") / "cyclic")
+
+
+EVERY_STEP_PROTOCOL = textwrap.dedent("""\
+    name: replayed
+    system: {parameter_set: M0, n_rings: 4, mean_monomers: 12, seed: 1}
+    initial: {equilibration_time: 1.0, placement: lattice}
+    step: {alpha: 0.99, platform: Reference}
+    schedule:
+      - to: 0.60
+    output: {every: 1, turning_points: true}
+    """)
+
+
+@pytest.fixture(scope="session")
+def every_step_run(tmp_path_factory):
+    """A real run (4 rings, Reference platform) compressed to 0.60 with a frame per step."""
+    from openmm_rings.cli import main
+
+    tmp = tmp_path_factory.mktemp("every_step")
+    (tmp / "p.yaml").write_text(EVERY_STEP_PROTOCOL)
+    assert main(["run", str(tmp / "p.yaml"), "--out", str(tmp / "run")]) == 0
+    return tmp / "run"

@@ -1,39 +1,18 @@
 """analysis/replay_step.py: a step replayed from the previous frame lands where the run did."""
 
 import runpy
-import textwrap
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from openmm_rings.cli import main
 from openmm_rings.errors import ParameterError
 from openmm_rings.io import read_observables
 
 SCRIPT = Path(__file__).resolve().parents[2] / "analysis" / "replay_step.py"
-PROTOCOL = textwrap.dedent("""\
-    name: replayed
-    system: {parameter_set: M0, n_rings: 4, mean_monomers: 12, seed: 1}
-    initial: {equilibration_time: 1.0, placement: lattice}
-    step: {alpha: 0.99, platform: Reference}
-    schedule:
-      - to: 0.60
-    output: {every: 1, turning_points: true}
-    """)
-
-
 @pytest.fixture(scope="module")
 def script():
     return runpy.run_path(str(SCRIPT))
-
-
-@pytest.fixture(scope="module")
-def every_step_run(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("replay")
-    (tmp / "p.yaml").write_text(PROTOCOL)
-    assert main(["run", str(tmp / "p.yaml"), "--out", str(tmp / "run")]) == 0
-    return tmp / "run"
 
 
 def test_replay_reproduces_a_converged_step(script, every_step_run):
