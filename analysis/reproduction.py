@@ -34,7 +34,8 @@ from openmm_rings.results.run_analysis import analyze
 SYSTEMS = ("M0", "K30", "P30")
 CYCLE_RUNS = {"M0": "fig2_cycles_M0", "K30": "fig3_cycles_K30", "P30": "fig3_cycles_P30"}
 FIRST_COMPRESSION_RUNS = {
-    "M0": ("fig1_compression_M0", "fig2_cycles_M0", "fig2_cycles_M0_jammed"),
+    "M0": ("fig1_compression_M0", "fig2_cycles_M0", "fig2_cycles_M0_jammed",
+           "fig1_compression_M0_jamming"),
     "K30": ("fig1_compression_K30", "fig3_cycles_K30", "fig4a_alternating_K30",
             "fig4b_overdrive_K30"),
     "P30": ("fig1_compression_P30", "fig3_cycles_P30", "fig4c_nested_P30",
