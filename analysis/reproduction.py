@@ -295,8 +295,9 @@ def draw_figures(runs, out, kept=()):
         command = [sys.executable, str(here / f"{name}.py"), *present, *options, "--out", str(out)]
         print(" ".join(command[1:]), flush=True)
         subprocess.run(command, check=True)
-        script = os.path.relpath(command[1])  # as a user in the checkout types it
-        commands[name] = " ".join(["python", script, *command[2:]])
+        # as a user in the checkout types it: paths relative to where the script ran
+        arguments = [os.path.relpath(a) if os.path.exists(a) else a for a in command[1:]]
+        commands[name] = " ".join(["python", *arguments])
     return commands
 
 
