@@ -32,7 +32,13 @@ from openmm_rings.results import RunDirectory
 from openmm_rings.results.run_analysis import analyze
 
 SYSTEMS = ("M0", "K30", "P30")
-CYCLE_RUNS = {"M0": "fig2_cycles_M0", "K30": "fig3_cycles_K30", "P30": "fig3_cycles_P30"}
+CYCLE_RUNS = {
+    "M0": ("fig2_cycles_M0_limit", "fig2_cycles_M0"),
+    "K30": ("fig3_cycles_K30",),
+    "P30": ("fig3_cycles_P30",),
+}
+"""Each system's cycle runs, the preferred first: the run toward the limit cycle (a fork
+of the two-cycle run, so it holds the same first cycles) when present."""
 FIRST_COMPRESSION_RUNS = {
     "M0": ("fig1_compression_M0", "fig2_cycles_M0", "fig2_cycles_M0_jammed",
            "fig1_compression_M0_jamming"),
@@ -89,11 +95,13 @@ FIGURES = (
     ("fig1", [("fig1_compression_M0", "fig2_cycles_M0"),
               ("fig1_compression_K30", "fig3_cycles_K30"),
               ("fig1_compression_P30", "fig3_cycles_P30")], []),
-    ("fig2", ["fig2_cycles_M0"], ["--compare", "fig2_cycles_M0_jammed"]),
+    ("fig2", [("fig2_cycles_M0_limit", "fig2_cycles_M0")],
+     ["--compare", "fig2_cycles_M0_jammed"]),
     ("fig3", ["fig3_cycles_K30", "fig3_cycles_P30"], []),
     ("fig4", ["fig4a_alternating_K30", "fig4b_overdrive_K30", "fig4b_overdrive_K30_train2",
               "fig4c_nested_P30", "fig4d_overdrive_subcycle_P30"], []),
-    ("fig5", ["fig2_cycles_M0", "fig3_cycles_K30", "fig3_cycles_P30"], []),
+    ("fig5", [("fig2_cycles_M0_limit", "fig2_cycles_M0"), "fig3_cycles_K30", "fig3_cycles_P30"],
+     []),
 )
 """Figure script, its runs, extra arguments (naming runs); runs that are missing are left
 out, and a figure with none of its runs is not drawn. A tuple of runs means the first one
@@ -152,7 +160,7 @@ def numbers(tables, facts):
             found[(quantity, system)] = (value, run)
 
     for system in SYSTEMS:
-        run = _first((f"fig1_compression_{system}", CYCLE_RUNS[system]), tables.__contains__)
+        run = _first((f"fig1_compression_{system}", *CYCLE_RUNS[system]), tables.__contains__)
         first = tables.get(run, {}).get("branches", [])[:1]
         if first:
             put("Z_J, first compression", system, run, first[0]["Z_J"])
@@ -168,7 +176,7 @@ def numbers(tables, facts):
             name, row = counted[0]
             put("rattlers at rho_J, first compression", system, name, row["rattlers_2"])
             put("Z_J without rattlers, first compression", system, name, row["Z_2"])
-        run = CYCLE_RUNS[system]
+        run = _first(CYCLE_RUNS[system], tables.__contains__)
         cycles = tables.get(run, {}).get("cycles", [])
         if cycles:
             head, last = cycles[0], cycles[-1]
@@ -282,7 +290,9 @@ def draw_figures(runs, out, kept=()):
     for name, wanted, extra in FIGURES:
         chosen = [_first_present(runs, names) for names in wanted]
         present = [str(runs / run) for run in chosen if run is not None]
-        blocked = [_first(names, kept.__contains__) for names in wanted]
+        blocked = [_first(names, kept.__contains__) for names, run in zip(wanted, chosen,
+                                                                            strict=True)
+                   if run is None]
         if any(blocked):
             print(f"{name}: left as it was; no run directory for "
                   f"{', '.join(n for n in blocked if n)}", flush=True)

@@ -84,3 +84,23 @@ def test_keep_adds_runs_without_losing_the_earlier_ones(report, cyclic_run, tmp_
     assert [(a.split(":")[0], b.split(":")[0]) for a, b in legs] == [
         ("0", "2"), ("1", "3"), ("2", "4"), ("3", "5"), ("4", "6"), ("5", "7")]
 
+
+
+def test_the_limit_cycle_run_takes_over_from_the_two_cycle_run(report, cyclic_run, tmp_path,
+                                                                 monkeypatch, capsys):
+    # fig2_cycles_M0 is kept from the earlier report; its fork toward the limit cycle is
+    # present, so Figs. 2 and 5 are redrawn from it and M0's cycle rows come from it.
+    out = tmp_path / "report"
+    shutil.copytree(report, out)
+    (out / "fig2.png").unlink()
+    runs = runs_folder(tmp_path / "runs", cyclic_run, "fig2_cycles_M0_limit")
+    run_script(monkeypatch, runs, "--out", out, "--keep")
+    assert "fig2: left as it was" not in capsys.readouterr().out
+    assert (out / "fig2.png").read_bytes().startswith(b"\x89PNG")
+    with open(out / "numbers.csv") as handle:
+        rows = {(r["quantity"], r["system"]): r for r in csv.DictReader(handle)}
+    assert rows[("rho_J, last cycle", "M0")]["run"] == "fig2_cycles_M0_limit"
+    commands = dict(line.split(" ", 2)[1:] for line in
+                    (out / "commands.txt").read_text().splitlines())
+    assert "fig2_cycles_M0_limit" in commands["analysis/fig2.py"]
+    assert "fig2_cycles_M0_limit" in commands["analysis/fig5.py"]
