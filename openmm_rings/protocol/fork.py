@@ -36,12 +36,17 @@ from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
     FORK_FILE,
-    LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
     TRAJECTORY_FILE,
 )
-from openmm_rings.protocol.runner import Run, adopt_seed, load_protocol, protocol_hash
+from openmm_rings.protocol.runner import (
+    Run,
+    adopt_seed,
+    holds_files,
+    load_protocol,
+    protocol_hash,
+)
 from openmm_rings.protocol.schedule import Cursor
 
 SHARED_SECTIONS = ("system", "initial", "step", "output")
@@ -212,7 +217,7 @@ def fork(protocol_path, directory, source, at_step=None, platform=None):
         ones are listed); ``--out`` when the directory is not empty.
     """
     directory = Path(directory)
-    if directory.exists() and any(p.name != LOCK_FILE for p in directory.iterdir()):
+    if holds_files(directory):
         raise ParameterError("--out", f"{directory} exists and is not empty")
     partial = directory.with_name(f".{directory.name}.fork-partial")
     plan = plan_fork(protocol_path, source, partial, at_step, platform)

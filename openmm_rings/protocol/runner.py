@@ -106,6 +106,12 @@ def protocol_hash(protocol):
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def holds_files(directory):
+    """Whether ``directory`` exists and holds anything besides its lock file."""
+    directory = Path(directory)
+    return directory.exists() and any(p.name != LOCK_FILE for p in directory.iterdir())
+
+
 def adopt_seed(protocol, protocol_path, stored):
     """Take the stored run's seed when the protocol file leaves ``system.seed`` out.
 
@@ -190,7 +196,7 @@ class Run:
                 raise ParameterError(
                     "--resume", f"{protocol_path} differs from the protocol stored in {stored_path}"
                 )
-        elif directory.exists() and any(p.name != LOCK_FILE for p in directory.iterdir()):
+        elif holds_files(directory):
             raise ParameterError(
                 "--out",
                 f"{directory} exists and is not empty; pass --resume "
@@ -307,11 +313,17 @@ class Run:
         observables : openmm_rings.io.ObservablesWriter
         trajectory : openmm_rings.io.TrajectoryWriter
         """
+        self._write_description()
+        return self._open_tables()
+
+    def _write_description(self):
         self.directory.mkdir(parents=True, exist_ok=True)
         io.atomic_write_text(
             self.directory / PROTOCOL_FILE, yaml.safe_dump(self.protocol, sort_keys=False)
         )
         io.write_topology(self.directory / TOPOLOGY_FILE, self.assembly.ring_sizes)
+
+    def _open_tables(self):
         observables = io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS)
         trajectory = io.TrajectoryWriter(
             self.directory / TRAJECTORY_FILE,
@@ -323,7 +335,9 @@ class Run:
         return observables, trajectory
 
     def _begin(self, minimizer):
-        observables, trajectory = self.create()
+        # The tables are created only once the initial state exists, so that a run
+        # stopped during equilibration starts afresh on --resume.
+        self._write_description()
         initial = self.protocol["initial"]
         assembly = self.assembly
         positions = equilibrate(
@@ -341,6 +355,7 @@ class Run:
             positions, assembly.box_length, ftol=self.protocol["step"]["ftol"]
         )
         cursor = self.schedule.start()
+        observables, trajectory = self._open_tables()
         state = {
             "cursor": cursor,
             "positions": result.positions,

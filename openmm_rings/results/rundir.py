@@ -159,7 +159,7 @@ class RunDirectory:
         """Rows of the observables table (the initial state and every step)."""
         return len(self.observables["step"])
 
-    @cached_property
+    @property
     def _checkpoint(self):
         return self._checkpoint_record[0]
 

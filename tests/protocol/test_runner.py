@@ -215,3 +215,23 @@ def test_status_tells_running_stopped_and_done_apart(finished_run, tmp_path, cap
     assert main(["status", str(stopped), str(tmp_path)]) == 2
     captured = capsys.readouterr()
     assert f"{stopped}: done" in captured.out and "not a run directory" in captured.err
+
+
+def test_a_run_stopped_during_equilibration_starts_afresh_on_resume(
+    tiny_protocol, tmp_path, finished_run, monkeypatch
+):
+    import openmm_rings.protocol.runner as runner
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt("SIGTERM")
+
+    out = tmp_path / "early"
+    with monkeypatch.context() as patch:
+        patch.setattr(runner, "equilibrate", interrupted)
+        assert main(["run", str(tiny_protocol), "--out", str(out)]) == 130
+    assert not (out / "observables.csv").exists() and not (out / "checkpoint.npz").exists()
+    assert main(["run", str(tiny_protocol), "--out", str(out), "--resume"]) == 0
+    resumed = read_observables(out / "observables.csv")
+    reference = read_observables(finished_run / "observables.csv")
+    for column in COMPARED:
+        np.testing.assert_array_equal(resumed[column], reference[column], err_msg=column)
