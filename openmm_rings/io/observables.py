@@ -150,8 +150,8 @@ class ObservablesWriter:
         self.close()
 
 
-def read_observables(path):
-    """Read an observables table.
+def read_observables(path, n_rows=None):
+    """Read an observables table, or its first ``n_rows`` rows.
 
     Each column's type is inferred from its text: ``True``/``False`` -> bool,
     decimal integers -> int64, anything else -> float64 (floats are always written
@@ -160,6 +160,10 @@ def read_observables(path):
     Parameters
     ----------
     path : path-like
+    n_rows : int, optional
+        Read only the first rows, e.g. those a checkpoint counts (a run that is still
+        going, or was killed, may have written rows past its last checkpoint). All rows
+        by default.
 
     Returns
     -------
@@ -170,7 +174,7 @@ def read_observables(path):
     with open(path, encoding="ascii", newline="\n") as handle:
         lines = handle.read().split("\n")
     columns = lines[0].split(",")
-    rows = [line.split(",") for line in lines[1:-1]]
+    rows = [line.split(",") for line in lines[1:-1]][:n_rows]
     for number, fields in enumerate(rows, start=2):
         if len(fields) != len(columns):
             raise ValueError(f"{path}: line {number} has {len(fields)} fields, not {len(columns)}")

@@ -175,10 +175,7 @@ def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None)
     _, meta = io.load_checkpoint(source / CHECKPOINT_FILE)
     if meta["protocol_sha256"] != protocol_hash(stored):
         raise ParameterError("--from", f"{source}: checkpoint and protocol.yaml disagree")
-    rows = {
-        name: values[: meta["rows"]]
-        for name, values in io.read_observables(source / OBSERVABLES_FILE).items()
-    }
+    rows = io.read_observables(source / OBSERVABLES_FILE, meta["rows"])
     frames = io.read_frames(source / TRAJECTORY_FILE, slice(0, meta["frames"]))
     if "positions" not in frames:
         raise ParameterError("--from", f"{source} kept no exact frames (output.precise_frames)")

@@ -138,9 +138,7 @@ class RunDirectory:
         Only the rows the checkpoint counts: a run that is still going (or was killed)
         may have written rows past its last checkpoint, which a resume cuts away.
         """
-        table = read_observables(self.path / OBSERVABLES_FILE)
-        rows = self._counted.get("rows")
-        return table if rows is None else {name: v[:rows] for name, v in table.items()}
+        return read_observables(self.path / OBSERVABLES_FILE, self._counted.get("rows"))
 
     @cached_property
     def _checkpoint_record(self):

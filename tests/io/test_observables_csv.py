@@ -130,6 +130,19 @@ def test_read_ignores_half_written_last_line(tmp_path):
     assert len(read_observables(path)["step"]) == 3
 
 
+def test_read_first_rows_skips_a_damaged_tail(tmp_path):
+    """n_rows reads the rows a checkpoint counts; what follows them is not parsed."""
+    path = tmp_path / "o.csv"
+    write_rows(path, rows(5))
+    with open(path, "ab") as handle:
+        handle.write(b"5,1\n")
+    first = read_observables(path, 3)
+    assert first["step"].tolist() == [0, 1, 2]
+    assert first["pressure"].tolist() == read_observables(path, 5)["pressure"][:3].tolist()
+    with pytest.raises(ValueError, match="line 7"):
+        read_observables(path)
+
+
 @pytest.mark.parametrize("columns", [(), ("a", "a"), ("a,b",), ("a b",), ("",)])
 def test_bad_column_names_are_refused(tmp_path, columns):
     with pytest.raises(ValueError):
