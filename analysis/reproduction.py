@@ -2,11 +2,11 @@
 
 Runs ``openmm-rings analyze`` on every run directory found under RUNS (named after the
 protocols in ``protocols/reduced/``: ``RUNS/fig1_compression_M0`` ...), copies each
-run's resolved protocol, status and observables next to its tables and figures, and
-writes ``numbers.csv`` and ``numbers.md``: one row per quantity the paper states, with
-the run it comes from, its size and seed, and the memory tests of the Fig. 4 runs (each
-leg against the last earlier one from the same density, compared where both ran). Missing runs give
-empty rows.
+run's resolved protocol, status and observables (as of its checkpoint) next to its
+tables and figures, and writes ``numbers.csv`` and ``numbers.md``: one row per quantity
+the paper states, with the run it comes from, its size and seed, and the memory tests
+of the Fig. 4 runs (each leg against the last earlier one from the same density,
+compared where both ran). Missing runs give empty rows.
 
     python analysis/reproduction.py runs/reduced --out docs/reproduction
 
@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from openmm_rings.io.layout import FORK_FILE
+from openmm_rings.io.layout import FORK_FILE, OBSERVABLES_FILE
 from openmm_rings.results import RunDirectory
 from openmm_rings.results.run_analysis import analyze
 
@@ -107,7 +107,7 @@ FIGURES = (
 out, and a figure with none of its runs is not drawn. A tuple of runs means the first one
 present (a cycle run starts with the same first compression as the Fig. 1 run, up to its
 rho_t)."""
-COPIED = ("protocol.yaml", "status.json", "observables.csv")
+COPIED = ("protocol.yaml", "status.json")
 COPIED_IF_PRESENT = (FORK_FILE,)
 """Copied when the run has them (a run started with ``--from``)."""
 TABLES = ("branches", "cycles", "stroboscopic", "defects", "memory", "jamming")
@@ -139,6 +139,9 @@ def analyze_run(path, out):
         if (path / name).exists():
             shutil.copy2(path / name, out / name)
     run = RunDirectory(path)
+    # as of the checkpoint, like the analysis: a stopped run's rows past it are not kept
+    lines = (path / OBSERVABLES_FILE).read_text(encoding="ascii").split("\n")
+    (out / OBSERVABLES_FILE).write_text("\n".join(lines[: run.n_rows + 1]) + "\n", encoding="ascii")
     observables = run.observables
     return {
         "n_rings": run.n_rings,
@@ -343,7 +346,7 @@ def main(argv=None):
         facts[name] = _facts_from_copy(args.out / name)
         tables[name] = _tables(args.out / name)
     for path in sorted(args.runs.iterdir()):
-        if not (path / "observables.csv").is_file():
+        if not (path / OBSERVABLES_FILE).is_file():
             continue
         out = args.out / path.name
         if args.skip_analysis:
@@ -373,7 +376,7 @@ def _kept_runs(runs, out):
     path = out / "facts.json"
     earlier = json.loads(path.read_text()) if path.is_file() else {}
     return sorted(name for name in earlier
-                  if (out / name).is_dir() and not (runs / name / "observables.csv").is_file())
+                  if (out / name).is_dir() and not (runs / name / OBSERVABLES_FILE).is_file())
 
 
 def _facts_from_copy(out):

@@ -104,3 +104,22 @@ def test_the_limit_cycle_run_takes_over_from_the_two_cycle_run(report, cyclic_ru
                     (out / "commands.txt").read_text().splitlines())
     assert "fig2_cycles_M0_limit" in commands["analysis/fig2.py"]
     assert "fig2_cycles_M0_limit" in commands["analysis/fig5.py"]
+
+
+def test_a_stopped_runs_copy_ends_at_its_checkpoint(cyclic_run, tmp_path):
+    # A killed run may have written rows past its last checkpoint; the copy beside the
+    # analysis holds the rows the analysis used.
+    from openmm_rings import io
+
+    run = tmp_path / "stopped"
+    shutil.copytree(cyclic_run, run)
+    table = (run / "observables.csv").read_text()
+    arrays, meta = io.load_checkpoint(run / "checkpoint.npz")
+    io.save_checkpoint(run / "checkpoint.npz", arrays, {**meta, "rows": table.count("\n") - 1})
+    last = table.splitlines()[-1].split(",")
+    last[0] = str(int(last[0]) + 1)
+    (run / "observables.csv").write_text(table + ",".join(last) + "\n")
+    script = runpy.run_path(str(SCRIPT))
+    facts = script["analyze_run"](run, tmp_path / "copy")
+    assert (tmp_path / "copy" / "observables.csv").read_text() == table
+    assert facts["steps"] == int(table.splitlines()[-1].split(",")[0])
