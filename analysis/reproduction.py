@@ -190,9 +190,8 @@ def numbers(tables, facts):
             put("rho_b, last cycle", system, run, last["rho_b"])
             put("min dP, last cycle", system, run, last["dP_min"])
             put("rho at min dP, last cycle", system, run, last["rho_at_dP_min"])
-            reached = list(facts[run]["status"].get("limit_cycles", {}).values())
-            count = reached[0] if reached and reached[0] > 0 else f"> {len(cycles)} (cap)"
-            put("cycles to the limit cycle", system, run, count)
+            put("cycles to the limit cycle", system, run,
+                _cycles_to_limit(facts[run]["status"], len(cycles)))
         strobe = [r for r in tables.get(run, {}).get("stroboscopic", []) if r["direction"] == 1]
         if strobe:
             rho_t = max(r["rho_turn"] for r in strobe)
@@ -200,6 +199,16 @@ def numbers(tables, facts):
             put("f_b at rho_t, last two cycles", system, run, last["f_b"])
             put("<dr^2>/<R_g^2> at rho_t, last two cycles", system, run, last["msd_over_rg2"])
     return found
+
+
+def _cycles_to_limit(status, complete):
+    """The cycle its ``until`` rule stopped at, else ``"> n (cap)"`` for a run that ran
+    out of cycles and ``"> n (not finished)"`` for one stopped or still going."""
+    reached = list(status.get("limit_cycles", {}).values())
+    if reached and reached[0] > 0:
+        return reached[0]
+    why = "cap" if status.get("status") == "done" else "not finished"
+    return f"> {complete} ({why})"
 
 
 def _missing(value):

@@ -123,3 +123,13 @@ def test_a_stopped_runs_copy_ends_at_its_checkpoint(cyclic_run, tmp_path):
     facts = script["analyze_run"](run, tmp_path / "copy")
     assert (tmp_path / "copy" / "observables.csv").read_text() == table
     assert facts["steps"] == int(table.splitlines()[-1].split(",")[0])
+
+
+@pytest.mark.parametrize(("status", "expected"), [
+    ({"status": "done", "limit_cycles": {"0": 12}}, 12),
+    ({"status": "done", "limit_cycles": {"0": -1}}, "> 7 (cap)"),
+    ({"status": "running", "limit_cycles": {}}, "> 7 (not finished)"),
+    ({"status": "failed"}, "> 7 (not finished)"),
+])
+def test_cycles_to_the_limit_cycle_says_why_there_is_no_count(status, expected):
+    assert runpy.run_path(str(SCRIPT))["_cycles_to_limit"](status, 7) == expected
