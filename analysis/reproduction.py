@@ -294,20 +294,20 @@ def _memory_lines(rows):
 def draw_figures(runs, out, kept=()):
     """Run ``analysis/figN.py`` on the runs present; ``{figure: command}``, for the report.
 
-    A figure that wants one of the ``kept`` runs (analyzed before, not under ``runs``)
-    is left as it is.
+    A figure is left as it is when, for one of its places, the first run there that is
+    present or ``kept`` (analyzed before, not under ``runs``) is a kept one: a stand-in
+    further down the tuple does not replace it.
     """
     here = Path(__file__).parent
     commands = {}
     for name, wanted, extra in FIGURES:
-        chosen = [_first_present(runs, names) for names in wanted]
-        present = [str(runs / run) for run in chosen if run is not None]
-        blocked = [_first(names, kept.__contains__) for names, run in zip(wanted, chosen,
-                                                                            strict=True)
-                   if run is None]
-        if any(blocked):
-            print(f"{name}: left as it was; no run directory for "
-                  f"{', '.join(n for n in blocked if n)}", flush=True)
+        chosen = [_first(names, lambda run: (runs / run).is_dir() or run in kept)
+                  for names in wanted]
+        present = [str(runs / run) for run in chosen if run is not None and run not in kept]
+        blocked = [run for run in chosen if run in kept]
+        if blocked:
+            print(f"{name}: left as it was; no run directory for {', '.join(blocked)}",
+                  flush=True)
             continue
         if not present:
             continue
@@ -321,10 +321,6 @@ def draw_figures(runs, out, kept=()):
         arguments = [os.path.relpath(a) if os.path.exists(a) else a for a in command[1:]]
         commands[name] = " ".join(["python", *arguments])
     return commands
-
-
-def _first_present(runs, names):
-    return _first(names, lambda name: (runs / name).is_dir())
 
 
 def _first(names, test):

@@ -133,3 +133,20 @@ def test_a_stopped_runs_copy_ends_at_its_checkpoint(cyclic_run, tmp_path):
 ])
 def test_cycles_to_the_limit_cycle_says_why_there_is_no_count(status, expected):
     assert runpy.run_path(str(SCRIPT))["_cycles_to_limit"](status, 7) == expected
+
+
+def test_a_kept_fig1_run_is_not_replaced_by_a_cycle_runs_first_leg(
+        cyclic_run, tmp_path, monkeypatch, capsys):
+    # fig1_compression_K30 was analyzed before and is kept; the cycle run that could
+    # stand in for it (its first leg) is present, but Fig. 1 stays as the kept run drew it.
+    out = tmp_path / "report"
+    run_script(monkeypatch, runs_folder(tmp_path / "first", cyclic_run, "fig1_compression_K30"),
+               "--out", out)
+    before = (out / "fig1.png").read_bytes()
+    run_script(monkeypatch, runs_folder(tmp_path / "later", cyclic_run, "fig3_cycles_K30"),
+               "--out", out, "--keep")
+    assert "fig1: left as it was; no run directory for fig1_compression_K30" in (
+        capsys.readouterr().out)
+    assert (out / "fig1.png").read_bytes() == before
+    commands = (out / "commands.txt").read_text()
+    assert "first/fig1_compression_K30" in commands and "fig3.py" in commands
