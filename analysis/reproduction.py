@@ -12,7 +12,8 @@ compared where both ran). Missing runs give empty rows.
 
 With ``--keep``, runs analyzed into --out before and not under RUNS stay in the tables
 (from their copies there); a figure that needs such a run is not redrawn, and its line
-in ``commands.txt`` is kept.
+in ``commands.txt`` is kept. ``--only RUN ...`` analyzes just those runs of RUNS and keeps
+every other one the same way (re-analysing a few runs without redoing the rest).
 """
 
 import argparse
@@ -344,15 +345,24 @@ def main(argv=None):
                    help="reuse the tables already under --out")
     p.add_argument("--keep", action="store_true",
                    help="keep the runs analyzed into --out before that RUNS does not hold")
+    p.add_argument("--only", nargs="+", metavar="RUN",
+                   help="analyze only these runs of RUNS and keep every other one from its "
+                        "copy in --out, as --keep does (a figure that needs a kept run is "
+                        "left as it was)")
     args = p.parse_args(argv)
+    held = sorted(path for path in args.runs.iterdir() if (path / OBSERVABLES_FILE).is_file())
+    if args.only:
+        unknown = sorted(set(args.only) - {path.name for path in held})
+        if unknown:
+            p.error(f"--only: no run directory {', '.join(unknown)} under {args.runs}; "
+                    f"allowed: {', '.join(path.name for path in held)}")
+        held = [path for path in held if path.name in args.only]
     tables, facts = {}, {}
-    kept = _kept_runs(args.runs, args.out) if args.keep else []
+    kept = _kept_runs(held, args.out) if args.keep or args.only else []
     for name in kept:
         facts[name] = _facts_from_copy(args.out / name)
         tables[name] = _tables(args.out / name)
-    for path in sorted(args.runs.iterdir()):
-        if not (path / OBSERVABLES_FILE).is_file():
-            continue
+    for path in held:
         out = args.out / path.name
         if args.skip_analysis:
             facts[path.name] = _facts_from_copy(out)
@@ -376,12 +386,12 @@ def _tables(out):
     return {name: read_csv(out / f"{name}.csv") for name in TABLES}
 
 
-def _kept_runs(runs, out):
-    """Runs in ``out/facts.json`` with a folder in ``out`` and none under ``runs``."""
+def _kept_runs(analyzed, out):
+    """Runs in ``out/facts.json`` with a folder in ``out`` that are not ``analyzed`` now."""
     path = out / "facts.json"
     earlier = json.loads(path.read_text()) if path.is_file() else {}
-    return sorted(name for name in earlier
-                  if (out / name).is_dir() and not (runs / name / OBSERVABLES_FILE).is_file())
+    names = {run.name for run in analyzed}
+    return sorted(name for name in earlier if (out / name).is_dir() and name not in names)
 
 
 def _facts_from_copy(out):

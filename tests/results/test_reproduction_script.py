@@ -150,3 +150,32 @@ def test_a_kept_fig1_run_is_not_replaced_by_a_cycle_runs_first_leg(
     assert (out / "fig1.png").read_bytes() == before
     commands = (out / "commands.txt").read_text()
     assert "first/fig1_compression_K30" in commands and "fig3.py" in commands
+
+
+def test_only_reanalyzes_the_named_runs_and_keeps_the_others(report, cyclic_run, tmp_path,
+                                                             monkeypatch, capsys):
+    out = tmp_path / "report"
+    shutil.copytree(report, out)
+    before = {name: (out / name).read_bytes()
+              for name in ("fig2.png", "fig2_cycles_M0/branches.csv")}
+    (out / "fig2_cycles_M0" / "branches.csv").write_text("stale\n")  # not to be rewritten
+    runs = runs_folder(tmp_path / "runs", cyclic_run, "fig2_cycles_M0", "fig4b_overdrive_K30")
+    run_script(monkeypatch, runs, "--out", out, "--only", "fig4b_overdrive_K30")
+    printed = capsys.readouterr().out
+    assert "analyzing" in printed and f"analyzing {runs / 'fig2_cycles_M0'}" not in printed
+    assert "fig2: left as it was; no run directory for fig2_cycles_M0" in printed
+    assert (out / "fig2.png").read_bytes() == before["fig2.png"]
+    assert (out / "fig2_cycles_M0" / "branches.csv").read_text() == "stale\n"
+    assert sorted(json.loads((out / "facts.json").read_text())) == [
+        "fig2_cycles_M0", "fig4b_overdrive_K30"]
+    assert (out / "fig4.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_only_names_a_run_that_is_not_there(report, cyclic_run, tmp_path, monkeypatch,
+                                            capsys):
+    runs = runs_folder(tmp_path / "runs", cyclic_run, "fig2_cycles_M0")
+    with pytest.raises(SystemExit) as stop:
+        run_script(monkeypatch, runs, "--out", tmp_path / "out", "--only", "fig4c_nested")
+    assert stop.value.code == 2
+    error = capsys.readouterr().err
+    assert "--only: no run directory fig4c_nested" in error and "allowed: fig2_cycles_M0" in error
