@@ -296,20 +296,20 @@ def draw_figures(runs, out, kept=()):
     """Run ``analysis/figN.py`` on the runs present; ``{figure: command}``, for the report.
 
     A figure is left as it is when, for one of its places, the first run there that is
-    present or ``kept`` (analyzed before, not under ``runs``) is a kept one: a stand-in
-    further down the tuple does not replace it.
+    present or ``kept`` (taken from its copy in ``out``, not analyzed now) is a kept one:
+    a stand-in further down the tuple does not replace it.
     """
     here = Path(__file__).parent
     commands = {}
     for name, wanted, extra in FIGURES:
         chosen = [_first(names, lambda run: (runs / run).is_dir() or run in kept)
                   for names in wanted]
-        present = [str(runs / run) for run in chosen if run is not None and run not in kept]
         blocked = [run for run in chosen if run in kept]
         if blocked:
             print(f"{name}: left as it was; no run directory for {', '.join(blocked)}",
                   flush=True)
             continue
+        present = [str(runs / run) for run in chosen if run is not None]
         if not present:
             continue
         options = [str(runs / v) if (runs / v).is_dir() else v for v in extra]

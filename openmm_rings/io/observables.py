@@ -174,7 +174,7 @@ def read_observables(path, n_rows=None):
     with open(path, encoding="ascii", newline="\n") as handle:
         lines = handle.read().split("\n")
     columns = lines[0].split(",")
-    rows = [line.split(",") for line in lines[1:-1]][:n_rows]
+    rows = [line.split(",") for line in lines[1:-1][:n_rows]]
     for number, fields in enumerate(rows, start=2):
         if len(fields) != len(columns):
             raise ValueError(f"{path}: line {number} has {len(fields)} fields, not {len(columns)}")
