@@ -292,12 +292,13 @@ def _memory_lines(rows):
     return lines
 
 
-def draw_figures(runs, out, kept=()):
+def draw_figures(runs, out, kept=(), unanalyzed=()):
     """Run ``analysis/figN.py`` on the runs present; ``{figure: command}``, for the report.
 
     A figure is left as it is when, for one of its places, the first run there that is
-    present or ``kept`` (taken from its copy in ``out``, not analyzed now) is a kept one:
-    a stand-in further down the tuple does not replace it.
+    present or ``kept`` (taken from its copy in ``out``, not analyzed now) is a kept one,
+    or one of ``unanalyzed`` (present, but neither analyzed now nor kept, so the tables
+    say nothing of it): a stand-in further down the tuple does not replace it.
     """
     here = Path(__file__).parent
     commands = {}
@@ -308,6 +309,11 @@ def draw_figures(runs, out, kept=()):
         if blocked:
             print(f"{name}: left as it was; no run directory for {', '.join(blocked)}",
                   flush=True)
+            continue
+        blocked = [run for run in chosen if run in unanalyzed]
+        if blocked:
+            print(f"{name}: left as it was; {', '.join(blocked)} not analyzed now and "
+                  f"without an earlier copy (name it in --only)", flush=True)
             continue
         present = [str(runs / run) for run in chosen if run is not None]
         if not present:
@@ -351,8 +357,9 @@ def main(argv=None):
                         "left as it was)")
     args = p.parse_args(argv)
     held = sorted(path for path in args.runs.iterdir() if (path / OBSERVABLES_FILE).is_file())
+    present = {path.name for path in held}
     if args.only:
-        unknown = sorted(set(args.only) - {path.name for path in held})
+        unknown = sorted(set(args.only) - present)
         if unknown:
             p.error(f"--only: no run directory {', '.join(unknown)} under {args.runs}; "
                     f"allowed: {', '.join(path.name for path in held)}")
@@ -376,7 +383,8 @@ def main(argv=None):
     (args.out / "facts.json").write_text(json.dumps(facts, indent=1, default=str))
     if not args.skip_analysis:
         commands = _old_commands(args.out) if kept else {}
-        commands.update(draw_figures(args.runs, args.out, kept))
+        unanalyzed = present - {path.name for path in held} - set(kept)
+        commands.update(draw_figures(args.runs, args.out, kept, unanalyzed))
         ordered = [commands[name] for name, _, _ in FIGURES if name in commands]
         (args.out / "commands.txt").write_text("\n".join(ordered) + "\n")
     print((args.out / "numbers.md").read_text())

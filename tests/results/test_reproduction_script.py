@@ -179,3 +179,19 @@ def test_only_names_a_run_that_is_not_there(report, cyclic_run, tmp_path, monkey
     assert stop.value.code == 2
     error = capsys.readouterr().err
     assert "--only: no run directory fig4c_nested" in error and "allowed: fig2_cycles_M0" in error
+
+
+def test_only_leaves_a_figure_of_an_unnamed_run_without_a_copy(report, cyclic_run, tmp_path,
+                                                               monkeypatch, capsys):
+    # fig3_cycles_K30 is under RUNS but neither named in --only nor analyzed before: its
+    # tables are empty, so Fig. 3 is not drawn from its directory either.
+    out = tmp_path / "report"
+    shutil.copytree(report, out)
+    runs = runs_folder(tmp_path / "runs", cyclic_run, "fig2_cycles_M0", "fig3_cycles_K30")
+    run_script(monkeypatch, runs, "--out", out, "--only", "fig2_cycles_M0")
+    printed = capsys.readouterr().out
+    assert ("fig3: left as it was; fig3_cycles_K30 not analyzed now and without an earlier "
+            "copy (name it in --only)") in printed
+    assert not (out / "fig3.png").exists()
+    assert "fig3_cycles_K30" not in json.loads((out / "facts.json").read_text())
+    assert (out / "fig2.png").read_bytes().startswith(b"\x89PNG")
