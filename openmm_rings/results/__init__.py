@@ -26,6 +26,7 @@ _EXPORTS = {
     "CYCLE_COLUMNS": "branches",
     "branch_table": "branches",
     "branches": "branches",
+    "compare_branches": "branches",
     "cycle_table": "branches",
     "MEMORY_COLUMNS": "branches",
     "memory_table": "branches",

@@ -4,7 +4,9 @@ import math
 
 import pytest
 
-from openmm_rings.results import RunAnalysis, RunDirectory
+from openmm_rings.errors import ParameterError
+from openmm_rings.results import RunAnalysis, RunDirectory, compare_branches
+from openmm_rings.results.branches import branches
 from openmm_rings.results.tables import limit_cycle_table, probe_densities
 
 REL = 1e-9
@@ -70,6 +72,38 @@ def test_memory_table_compares_legs_of_one_direction(analysis, synthetic):
         assert row["dP_rms"] == pytest.approx(rms, rel=REL)
         assert row["dP_max"] == pytest.approx(max(abs(d) for d in dp), rel=REL)
         assert row["relative_rms"] == pytest.approx(rms / (sum(p_a) / len(p_a)), rel=REL)
+
+
+def test_compare_branches_within_a_run_repeats_the_memory_table(analysis):
+    observables = analysis.run.observables
+    for row in analysis.memory_rows:
+        across = compare_branches(observables, row["branch_a"], observables, row["branch_b"])
+        assert across == pytest.approx(row, rel=1e-15)
+
+
+def test_compare_branches_across_runs_sees_a_uniform_shift(analysis):
+    # A second run that is the first with P raised by 0.01 everywhere: every leg against
+    # its copy differs by exactly 0.01 at every density.
+    observables = analysis.run.observables
+    shifted = {**observables, "P": observables["P"] + 0.01}
+    moved = {**observables, "rho": observables["rho"] * 1.5}
+    for k, (rows, direction, _) in enumerate(branches(observables)):
+        row = compare_branches(observables, k, shifted, k)
+        assert row["direction"] == direction and row["n_shared"] == len(rows)
+        assert row["dP_rms"] == pytest.approx(0.01, rel=1e-9)
+        assert row["dP_max"] == pytest.approx(0.01, rel=1e-9)
+        scale = abs(observables["P"][rows]).mean()
+        assert row["relative_rms"] == pytest.approx(0.01 / scale, rel=1e-9)
+        # no density in common: nothing to compare
+        apart = compare_branches(observables, k, moved, k)
+        assert apart["n_shared"] == 0 and math.isnan(apart["dP_rms"])
+
+
+def test_compare_branches_names_a_branch_that_is_not_there(analysis):
+    observables = analysis.run.observables
+    n = len(branches(observables))
+    with pytest.raises(ParameterError, match=f"branch_b: must be in 0 .. {n - 1}, got {n}"):
+        compare_branches(observables, 0, observables, n)
 
 
 def test_limit_cycle_table_follows_each_probe(analysis, synthetic):
