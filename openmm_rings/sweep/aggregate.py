@@ -23,7 +23,7 @@ def aggregate(directory):
     """Group a sweep's runs by every axis but the seed; mean and std of headline results.
 
     For each group: runs and runs done; for rho_J, Z_J and rho_b of the first and of
-    the last complete cycle, and the last cycle's loop area, the mean and standard
+    the last compression, and the last complete cycle's loop area, the mean and standard
     deviation (ddof = 1; NaN with one run) over the runs that have the value.
 
     Parameters

@@ -8,7 +8,7 @@ import numpy as np
 
 from openmm_rings.io import is_locked, read_observables
 from openmm_rings.io.layout import OBSERVABLES_FILE, STATUS_FILE
-from openmm_rings.results.branches import cycle_table
+from openmm_rings.results.branches import branch_table, cycle_table
 
 SUMMARY_FILE = "summary.csv"
 
@@ -39,8 +39,9 @@ def headline(directory):
     -------
     dict
         ``steps``, ``wall_s`` (summed minimization wall time), ``rho_J``, ``Z_J``,
-        ``rho_b`` (';'-joined, one per cycle) and ``loop_area`` of the last complete
-        cycle; empty strings where the run has no data yet.
+        ``rho_b`` (';'-joined, one per compression leg, so a compression-only run has
+        its own; a compression that never jams gives ``nan``) and ``loop_area`` of the
+        last complete cycle; empty strings where the run has no data yet.
     """
     path = Path(directory) / OBSERVABLES_FILE
     out = {"steps": "", "wall_s": "", "rho_J": "", "Z_J": "", "rho_b": "", "loop_area": ""}
@@ -51,8 +52,9 @@ def headline(directory):
         return out
     cycles = cycle_table(observables)
     out.update(steps=int(observables["step"][-1]), wall_s=float(np.sum(observables["wall_s"])))
+    compressions = [row for row in branch_table(observables) if row["direction"] == 1]
     for key in ("rho_J", "Z_J", "rho_b"):
-        out[key] = ";".join(f"{row[key]:.6g}" for row in cycles)
+        out[key] = ";".join(f"{row[key]:.6g}" for row in compressions)
     if cycles:
         out["loop_area"] = cycles[-1]["loop_area"]
     return out
