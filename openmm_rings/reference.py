@@ -2,7 +2,8 @@
 
 This is the yardstick for every OpenMM platform and the engine of the pressure and
 stress observables (SPEC sections 1, 5 and 6). Pairs within the WCA cutoff are found
-with a periodic KD-tree; every term is vectorised and accumulated in float64.
+with a periodic KD-tree; each term's arithmetic lives in :mod:`openmm_rings.potential`
+(shared with the Hessian, :mod:`openmm_rings.hessian`); here it is summed in float64.
 
 Virial convention: W = sum over interactions of sum_k r_k . F_k with the relative,
 minimum-image coordinates of the interaction (pairs r_ij . F_ij; angles
@@ -18,6 +19,7 @@ from scipy.spatial import cKDTree
 
 from openmm_rings.errors import BondBrokenError
 from openmm_rings.geometry import minimum_image, wrap
+from openmm_rings.potential import CentralTerms, bending, fene, wca
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,10 +54,6 @@ class Evaluation:
         """2-norm of the global force vector (all monomers, x and y), SPEC section 3."""
         return float(np.sqrt(np.sum(self.forces[:, :2] ** 2)))
 
-    @property
-    def fmax(self):
-        """Largest force magnitude on any monomer."""
-        return float(np.sqrt(np.max(np.sum(self.forces[:, :2] ** 2, axis=1))))
 
 
 def pair_terms(positions, box_length, constants):
@@ -83,6 +81,50 @@ def pair_terms(positions, box_length, constants):
     return pairs, d
 
 
+def terms(topology, constants, positions, box_length):
+    """Every interaction of one configuration, evaluated per term in double precision.
+
+    Parameters
+    ----------
+    topology : openmm_rings.topology.RingTopology
+    constants : openmm_rings.model.ModelConstants
+    positions : ndarray, shape (N, 3) or (N, 2)
+        Monomer coordinates (reduced units); need not be wrapped.
+    box_length : float
+
+    Returns
+    -------
+    pair : openmm_rings.potential.CentralTerms
+        WCA on every pair within the cutoff (bonded neighbours included).
+    bond : openmm_rings.potential.CentralTerms
+        FENE on every bond.
+    angle : openmm_rings.potential.bending.AngleTerms
+        Bending on every angle.
+
+    Raises
+    ------
+    BondBrokenError
+        If any bond is at or beyond R_F, where FENE diverges.
+    """
+    xy = wrap(np.asarray(positions, dtype=float)[:, :2], box_length)
+    if len(xy) != topology.n_monomers:
+        raise ValueError(f"positions has {len(xy)} rows, the topology {topology.n_monomers}"
+                         " monomers")
+    pairs, d = pair_terms(xy, box_length, constants)
+    pair = CentralTerms.evaluate(wca, pairs, d, constants)
+    bonds = topology.bonds
+    d = minimum_image(xy[bonds[:, 0]] - xy[bonds[:, 1]], box_length)
+    r = np.sqrt(np.sum(d * d, axis=1))
+    broken = r >= constants.bond_r_max
+    if broken.any():
+        raise BondBrokenError(bonds[broken], r[broken], constants.bond_r_max)
+    bond = CentralTerms.evaluate(fene, bonds, d, constants)
+    a, b, c = topology.angles.T
+    angle = bending.AngleTerms(topology.angles, minimum_image(xy[a] - xy[b], box_length),
+                               minimum_image(xy[c] - xy[b], box_length), topology.angle_K)
+    return pair, bond, angle
+
+
 def evaluate(topology, constants, positions, box_length):
     """Evaluate the model on one configuration in double precision.
 
@@ -107,26 +149,13 @@ def evaluate(topology, constants, positions, box_length):
     BondBrokenError
         If any bond is at or beyond R_F, where FENE diverges.
     """
-    xy = wrap(np.asarray(positions, dtype=float)[:, :2], box_length)
-    n = len(xy)
-    if n != topology.n_monomers:
-        raise ValueError(f"positions has {n} rows, the topology {topology.n_monomers} monomers")
+    pair, bond, angle = terms(topology, constants, positions, box_length)
+    n = topology.n_monomers
     forces = np.zeros((n, 2))
     w_monomer = np.zeros(n)
-
-    pairs, d = pair_terms(xy, box_length, constants)
-    e_wca, w_wca = _central(d, pairs, _wca, constants, forces, w_monomer)
-
-    bonds = topology.bonds
-    d = minimum_image(xy[bonds[:, 0]] - xy[bonds[:, 1]], box_length)
-    r = np.sqrt(np.sum(d * d, axis=1))
-    broken = r >= constants.bond_r_max
-    if broken.any():
-        raise BondBrokenError(bonds[broken], r[broken], constants.bond_r_max)
-    e_fene, w_fene = _central(d, bonds, _fene, constants, forces, w_monomer)
-
-    e_bend, w_bend = _bending(xy, box_length, topology, forces, w_monomer)
-
+    e_wca, w_wca = _add_central(pair, forces, w_monomer)
+    e_fene, w_fene = _add_central(bond, forces, w_monomer)
+    e_bend, w_bend = _add_angles(angle, forces, w_monomer)
     virial = w_wca + w_fene + w_bend
     return Evaluation(
         energy=e_wca + e_fene + e_bend,
@@ -140,55 +169,27 @@ def evaluate(topology, constants, positions, box_length):
     )
 
 
-def _wca(r2, constants):
-    """Energy and f/r = -(dU/dr)/r of the shifted WCA potential."""
-    s6 = (constants.sigma**2 / r2) ** 3
-    energy = 4.0 * constants.epsilon * (s6 * s6 - s6) + constants.epsilon
-    return energy, 24.0 * constants.epsilon * (2.0 * s6 * s6 - s6) / r2
-
-
-def _fene(r2, constants):
-    """Energy and f/r = -(dU/dr)/r of the FENE bond (no factor 1/2, SPEC section 1)."""
-    x = r2 / constants.bond_r_max**2
-    k = constants.epsilon * constants.fene_k
-    energy = -k * constants.fene_r_max**2 * np.log1p(-x)
-    return energy, -2.0 * k / (constants.sigma**2 * (1.0 - x))
-
-
-def _central(d, pairs, potential, constants, forces, w_monomer):
-    """Add a central pair potential's forces and virial; return its energy and virial."""
-    r2 = np.sum(d * d, axis=1)
-    energy, f_over_r = potential(r2, constants)
-    f = f_over_r[:, None] * d
+def _add_central(term, forces, w_monomer):
+    """Add a central term's forces and virial shares; return its energy and virial."""
+    f = term.forces_on_first()
+    i, j = term.pairs[:, 0], term.pairs[:, 1]
     n = len(forces)
     for axis in range(2):
-        forces[:, axis] += np.bincount(pairs[:, 0], f[:, axis], n)
-        forces[:, axis] -= np.bincount(pairs[:, 1], f[:, axis], n)
-    w = f_over_r * r2
-    w_monomer += 0.5 * (np.bincount(pairs[:, 0], w, n) + np.bincount(pairs[:, 1], w, n))
-    return float(np.sum(energy)), float(np.sum(w))
+        forces[:, axis] += np.bincount(i, f[:, axis], n) - np.bincount(j, f[:, axis], n)
+    w = term.virials()
+    w_monomer += 0.5 * (np.bincount(i, w, n) + np.bincount(j, w, n))
+    return float(np.sum(term.energy)), float(np.sum(w))
 
 
-def _bending(xy, box_length, topology, forces, w_monomer):
-    """Add the bending forces K (1 + cos theta); return energy and virial."""
-    angles = topology.angles
-    a, b, c = angles[:, 0], angles[:, 1], angles[:, 2]
-    u = minimum_image(xy[a] - xy[b], box_length)
-    v = minimum_image(xy[c] - xy[b], box_length)
-    uu = np.sum(u * u, axis=1)
-    vv = np.sum(v * v, axis=1)
-    inv_uv = 1.0 / np.sqrt(uu * vv)
-    cos = np.sum(u * v, axis=1) * inv_uv
-    K = topology.angle_K
-    energy = K * (1.0 + cos)
-    # F_a = -K dcos/du, F_c = -K dcos/dv, F_b = -(F_a + F_c)
-    f_a = -K[:, None] * (v * inv_uv[:, None] - (cos / uu)[:, None] * u)
-    f_c = -K[:, None] * (u * inv_uv[:, None] - (cos / vv)[:, None] * v)
+def _add_angles(term, forces, w_monomer):
+    """Add the bending forces and virial shares; return energy and virial."""
+    f_a, f_c = term.forces()
+    a, b, c = term.angles.T
     n = len(forces)
     for axis in range(2):
         forces[:, axis] += np.bincount(a, f_a[:, axis], n) + np.bincount(c, f_c[:, axis], n)
         forces[:, axis] -= np.bincount(b, f_a[:, axis] + f_c[:, axis], n)
-    w = np.sum(u * f_a, axis=1) + np.sum(v * f_c, axis=1)
+    w = term.virials()
     third = w / 3.0
     w_monomer += np.bincount(a, third, n) + np.bincount(b, third, n) + np.bincount(c, third, n)
-    return float(np.sum(energy)), float(np.sum(w))
+    return float(np.sum(term.energy())), float(np.sum(w))

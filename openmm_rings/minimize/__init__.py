@@ -1,11 +1,15 @@
-"""Energy minimization to |F|_2 < ftol in double precision, on the OpenMM platform.
+"""Energy minimization to a certified minimum with |F|_2 < ftol, in double precision.
 
-Methods (:data:`METHODS`): ``"fire"`` (FIRE 2.0, default), ``"cg"`` (Polak-Ribiere+
-with a secant line search on F . d) and ``"local"`` (OpenMM's LocalEnergyMinimizer,
-for comparison: it stalls at |F| ~ 4e-4 on jammed packings). ``fire`` and ``cg`` run
-as one ``CustomIntegrator`` step per minimization, on a force representation built
-for them (WCA on a Verlet pair list, bonded terms fused per ring segment); every result
-is re-measured with the numpy double-precision evaluator before it is called converged.
+A minimization is a pipeline (:mod:`.engine`): a device phase on the OpenMM platform
+(:mod:`.device`; methods :data:`METHODS`: ``"fire"``, FIRE 2.0, default; ``"cg"``,
+Polak-Ribiere+ with a secant line search on F . d; ``"local"``, OpenMM's
+LocalEnergyMinimizer, for comparison: it stalls at |F| ~ 4e-4 on jammed packings) to a
+switch norm, a Newton polish with the exact sparse Hessian (:mod:`.newton`; ``polish:
+none`` turns it off), and a certification by the Hessian's inertia that rejects and
+escapes saddles (:mod:`.certify`). ``fire`` and ``cg`` run as one ``CustomIntegrator``
+step per device run, on a force representation built for them (WCA on a Verlet pair
+list, bonded terms fused per ring segment); every result is re-measured with the numpy
+double-precision evaluator before it is called converged.
 
 On OpenCL through pocl (CPUs), set ``POCL_DEVICES=basic`` in the environment for systems
 of a few thousand monomers (the single-threaded device has the lowest synchronisation
@@ -36,9 +40,10 @@ def minimize(assembly, positions, box_length, ftol=1e-7, **options):
     ftol : float
         Tolerance on the 2-norm of the global force vector (x and y components).
     **options
-        :class:`Minimizer` options: ``method``, ``platform``, ``energy_scale``,
-        ``pair_list``, ``skin``, ``segment``, ``max_iterations``, ``refinements``,
-        ``fallback`` and the method's own (e.g. FIRE's ``dt_max``, CG's
+        :class:`Minimizer` options: ``method``, ``polish``, ``switch``, ``platform``,
+        ``energy_scale``, ``pair_list``, ``skin``, ``segment``, ``max_iterations``,
+        ``refinements``, ``fallback``, ``max_solves``, ``certify_rtol``, ``lambda_min``,
+        ``escapes`` and the method's own (e.g. FIRE's ``dt_max``, CG's
         ``initial_step``).
 
     Returns

@@ -1,48 +1,40 @@
-"""The minimization engine: one System and Context reused over a protocol's steps.
+"""The minimization engine: a pipeline of stages, device phase -> polish -> certify.
 
-A :class:`Minimizer` builds the System (energies scaled, WCA on a Verlet pair list) and
-its Context once, on the first call, and after that only loads positions and box.
-Each :meth:`Minimizer.minimize` runs the device minimizer until it stops, rebuilds the
-pair list when the device says it is stale, and verifies the result with the numpy
-double-precision evaluator. When the platform claims convergence that the evaluator
-does not confirm (fixed-point rounding), it halves the device target and carries on,
-at most ``refinements`` times. A minimization that spends its budget is returned with
-``converged=False``, after an optional fallback method has had its own budget.
+One :meth:`Minimizer.minimize` call, as stages (each one module, one interface):
+
+1. **device** (:mod:`.device`): FIRE (or CG, or OpenMM's LocalEnergyMinimizer) on the
+   OpenMM platform, to the switch norm |F|_2 < ``switch`` (to ``ftol`` without a polish);
+2. **polish** (:mod:`.newton`): Newton steps with the exact sparse Hessian to ``ftol``;
+   when it stalls (no step lowers |F|), the device phase takes over again to a tenth of
+   the norm the polish reached, then the polish again;
+3. **certify** (:mod:`.certify`): the Hessian's inertia decides minimum or saddle; a
+   saddle is escaped along its lowest eigenvector and the pipeline runs again from
+   step 1 (at most ``escapes`` times); a minimum gets its ``lambda_min``.
+
+A result is ``converged`` only if its force norm, measured by the numpy float64
+evaluator, is below ``ftol`` and the certificate says minimum. The iteration budget
+``max_iterations`` counts device iterations over the whole call; ``fallback`` names a
+second device method that continues, from where the first stopped, when the first
+spends its share.
 """
 
 import time
 
 import numpy as np
-import openmm
 
 from openmm_rings.errors import ParameterError
 from openmm_rings.geometry import wrap
-from openmm_rings.minimize.cg import ConjugateGradientMinimizer
-from openmm_rings.minimize.fire import FireMinimizer
-from openmm_rings.minimize.fused import contiguous_rings, fuse_ring_terms
-from openmm_rings.minimize.integrator import (
-    BUDGET,
-    CONVERGED,
-    NONFINITE,
-    REBUILD,
-    STATUS_NAMES,
-)
-from openmm_rings.minimize.local import LocalMinimizer
-from openmm_rings.minimize.pairlist import NO_LIMIT, VerletPairList
+from openmm_rings.minimize.certify import Certifier
+from openmm_rings.minimize.device import METHODS, DevicePhase
+from openmm_rings.minimize.newton import CONVERGED as POLISHED
+from openmm_rings.minimize.newton import NewtonPolish
 from openmm_rings.minimize.result import MinimizationResult
-from openmm_rings.platform import openmm_quietly, select_platform, set_configuration
 
-METHODS = {"fire": FireMinimizer, "cg": ConjugateGradientMinimizer, "local": LocalMinimizer}
-"""Method name -> minimizer class."""
+POLISHES = ("newton", "none")
+"""Polish stages: Newton on the exact Hessian, or none (device phase alone)."""
 
-FIXED_POINT_ENERGY_SCALE = 1024.0
-"""Default energy scale on CUDA and OpenCL: a power of two, so scaling back is exact;
-it lowers the 2^-32 fixed-point force rounding 1024-fold and leaves forces up to
-~2e6 (reduced units) inside the 64-bit accumulators."""
-
-_EARLY_REBUILD = 0.25
-"""Rebuild before starting when compression has left less than this fraction of the
-skin's reach."""
+_MAX_ROUNDS = 12
+"""Device <-> polish hand-overs per pipeline pass."""
 
 
 class Minimizer:
@@ -53,87 +45,75 @@ class Minimizer:
     assembly : openmm_rings.Assembly
         Rings and model constants (the fixed physics).
     method : str
-        ``"fire"`` (default), ``"cg"`` or ``"local"`` (:data:`METHODS`).
+        Device method: ``"fire"`` (default), ``"cg"`` or ``"local"`` (:data:`METHODS`).
+    polish : str
+        ``"newton"`` (default) or ``"none"`` (:data:`POLISHES`).
+    switch : float
+        Force norm at which the device phase hands over to the polish (reduced units).
     platform : str, optional
         OpenMM platform name; the fastest double-precision one by default
         (:func:`openmm_rings.platform.select_platform`).
     energy_scale : float, optional
-        Factor on every energy term; :data:`FIXED_POINT_ENERGY_SCALE` on CUDA and
-        OpenCL, 1 elsewhere.
+        Factor on every energy term of the device System.
     pair_list : bool, optional
-        Replace the WCA ``CustomNonbondedForce`` by a bond force over a Verlet list
-        (:mod:`openmm_rings.minimize.pairlist`). Default: on for ``fire`` and ``cg``;
-        ``local`` cannot use it.
+        WCA on a Verlet pair list on the device (default: on for fire and cg).
     skin : float
         Verlet list skin (reduced length).
     segment : int
-        With the pair list, carry each ring's FENE, bonded-pair WCA and bending terms
-        in one force term per segment of this many monomers
-        (:mod:`openmm_rings.minimize.fused`); 0 keeps the System's own forces.
-        Shortened to fit the smallest ring.
+        Monomers per fused bonded term on the device (:mod:`.fused`; 0: the System's
+        own forces).
     max_iterations : int
-        Iteration budget of one minimization (each stage, fallback included).
+        Device iteration budget of one minimization (each device method its own).
     refinements : int
-        How many times the device target may be halved after the double-precision
-        re-measurement disagrees with the platform.
+        Device target halvings after the float64 re-measurement disagrees.
     fallback : str, optional
-        Method to continue with, from where the first stopped, when it spends its
-        budget unconverged.
+        Device method that continues when ``method`` spends its budget.
+    max_solves : int
+        Newton steps per polish call.
+    certify_rtol : float
+        Saddle tolerance relative to the stiffest scale (:mod:`.certify`).
+    lambda_min : bool
+        Compute the lowest non-zero eigenvalue of each minimum (an observable).
+    escapes : int
+        Saddle escapes per minimization.
     **method_options
-        Passed to the method's class (e.g. ``dt_max`` for FIRE).
-
-    Attributes
-    ----------
-    platform_name : str
-    energy_scale : float
-    pair_list_builds : int
-        Verlet lists built so far (each one costs a ``Context.reinitialize``).
+        Passed to the device method's class (e.g. ``dt_max`` for FIRE).
     """
 
-    def __init__(self, assembly, method="fire", platform=None, energy_scale=None,
-                 pair_list=None, skin=0.5, segment=8, max_iterations=100000, refinements=3,
-                 fallback=None, **method_options):
-        if method not in METHODS:
-            raise ParameterError("method", f"must be one of {sorted(METHODS)}, got {method!r}")
+    def __init__(self, assembly, method="fire", polish="newton", switch=1e-3, platform=None,
+                 energy_scale=None, pair_list=None, skin=0.5, segment=8, max_iterations=100000,
+                 refinements=3, fallback=None, max_solves=30, certify_rtol=1e-8,
+                 lambda_min=True, escapes=3, **method_options):
         if fallback is not None and fallback not in METHODS:
             raise ParameterError("fallback", f"must be one of {sorted(METHODS)} or None")
+        if polish not in POLISHES:
+            raise ParameterError("polish", f"must be one of {list(POLISHES)}, got {polish!r}")
         if not max_iterations >= 1:
             raise ParameterError("max_iterations", f"must be >= 1, got {max_iterations}")
+        if not switch > 0:
+            raise ParameterError("switch", f"must be > 0, got {switch}")
         self.assembly = assembly
-        self._platform, self._properties = select_platform(platform, assembly.n_monomers)
-        self.platform_name = self._platform.getName()
-        if energy_scale is None:
-            fixed_point = self.platform_name in ("CUDA", "OpenCL")
-            energy_scale = FIXED_POINT_ENERGY_SCALE if fixed_point else 1.0
-        self.energy_scale = float(energy_scale)
+        self.device = DevicePhase(assembly, method, platform, energy_scale, pair_list, skin,
+                                  segment, refinements, **method_options)
+        self.platform_name = self.device.platform_name
+        self.energy_scale = self.device.energy_scale
         self.method_name = method
-        self.method = METHODS[method](self.energy_scale, **method_options)
-        uses_pairs = getattr(self.method, "uses_pair_list", True)
-        if pair_list and not uses_pairs:
-            raise ParameterError("pair_list", f"method {method!r} cannot use a Verlet list")
-        self.system = assembly.to_openmm(energy_scale=self.energy_scale)
-        use_pairs = uses_pairs if pair_list is None else pair_list
-        self.pairs = None
-        if use_pairs:
-            segment = min(int(segment), int(assembly.ring_sizes.min()) - 2)
-            exclude = None
-            if segment > 0:
-                exclude = fuse_ring_terms(self.system, assembly.topology, assembly.constants,
-                                          segment, self.energy_scale)
-            self.pairs = VerletPairList(self.system, skin, exclude)
+        self.polish = NewtonPolish(assembly, max_solves) if polish == "newton" else None
+        self.certifier = Certifier(assembly, certify_rtol, lambda_min)
+        self.switch = float(switch)
         self.max_iterations = int(max_iterations)
-        self.refinements = int(refinements)
+        self.escapes = int(escapes)
         self._fallback_method = fallback
         self._fallback = None
-        self._options = {"platform": self.platform_name, "energy_scale": self.energy_scale,
-                         "skin": skin, "segment": segment, "max_iterations": max_iterations,
-                         "refinements": refinements}
-        self.context = None
-        self.pair_list_builds = 0
-        self._fresh_list = False
+        self._device_options = (platform, energy_scale, pair_list, skin, segment, refinements)
+
+    @property
+    def pair_list_builds(self):
+        """Verlet lists built so far by the device phase."""
+        return self.device.pair_list_builds
 
     def minimize(self, positions, box_length, ftol=1e-7):
-        """Minimize one configuration to |F|_2 < ``ftol``.
+        """Minimize one configuration to a certified minimum with |F|_2 < ``ftol``.
 
         Parameters
         ----------
@@ -147,7 +127,8 @@ class Minimizer:
         Returns
         -------
         MinimizationResult
-            Verified by :meth:`openmm_rings.Assembly.evaluate`.
+            Verified by :meth:`openmm_rings.Assembly.evaluate` and certified by the
+            exact Hessian.
 
         Raises
         ------
@@ -155,131 +136,111 @@ class Minimizer:
             If a FENE bond reaches R_F during the minimization.
         """
         start = time.perf_counter()
-        result = self._minimize_stage(positions, float(box_length), float(ftol), start)
-        if result.converged or self._fallback_method is None:
-            return result
-        if self._fallback is None:
-            self._fallback = Minimizer(self.assembly, self._fallback_method, **self._options)
-        second = self._fallback._minimize_stage(result.positions, result.box_length,
-                                                result.ftol, start)
-        return MinimizationResult(
-            **{**second.__dict__,
-               "iterations": result.iterations + second.iterations,
-               "force_evaluations": result.force_evaluations + second.force_evaluations,
-               "method": f"{result.method}+{second.method}",
-               "refinements": result.refinements + second.refinements,
-               "pair_list_builds": result.pair_list_builds + second.pair_list_builds})
-
-    def _minimize_stage(self, positions, box_length, ftol, start):
-        positions = _checked_positions(positions, self.assembly.n_monomers, box_length)
-        builds = self.pair_list_builds
-        self._load(positions, box_length)
-        method = self.method
-        method.begin(ftol, self.max_iterations)
-        target, refinements = ftol, 0
+        box_length, ftol = float(box_length), float(ftol)
+        x = _checked_positions(positions, self.assembly.n_monomers, box_length)
+        work = _Work(self.platform_name, self.method_name)
+        escapes = 0
         while True:
-            status = method.run(self.context)
-            if status == REBUILD:
-                self._rebuild(self._context_positions(), box_length)
-                method.resume(recomputed=True)
-                continue
-            if status == NONFINITE:
-                self.assembly.evaluate(wrap(self._context_positions(), box_length), box_length)
-                raise FloatingPointError("the minimizer produced non-finite forces")
-            final = wrap(self._context_positions(), box_length)
-            final[:, 2] = 0.0
-            evaluation = self.assembly.evaluate(final, box_length)
-            if status == BUDGET or evaluation.fnorm < ftol or refinements == self.refinements:
+            x, ev, reason = self._descend(x, box_length, ftol, work)
+            if ev.fnorm >= ftol:
+                certificate = None
                 break
-            refinements += 1
-            target = 0.5 * min(target, evaluation.fnorm)
-            method.set_target(target)
-            method.resume()
-        converged = bool(evaluation.fnorm < ftol)
-        reason = "converged" if converged else STATUS_NAMES[status]
-        if status == CONVERGED and not converged:
-            reason = "platform converged, double precision did not confirm"
-        return MinimizationResult(
-            positions=final, box_length=box_length, fnorm=evaluation.fnorm,
-            converged=converged, ftol=ftol, iterations=method.iterations,
-            force_evaluations=method.force_evaluations,
-            wall_time=time.perf_counter() - start, method=self.method_name,
-            platform=self.platform_name, evaluation=evaluation,
-            device_fnorm=method.device_fnorm, refinements=refinements,
-            pair_list_builds=self.pair_list_builds - builds, stop_reason=reason)
+            t0 = time.perf_counter()
+            certificate = self.certifier.certify(x, box_length)
+            work.times["certify"] += time.perf_counter() - t0
+            if certificate.minimum:
+                break
+            if escapes == self.escapes:
+                reason = f"saddle ({certificate.negative} negative modes) after {escapes} escapes"
+                break
+            t0 = time.perf_counter()
+            x, _ = self.certifier.escape(x, ev, box_length)
+            work.times["certify"] += time.perf_counter() - t0
+            escapes += 1
+        converged = bool(ev.fnorm < ftol and certificate is not None and certificate.minimum)
+        return work.result(x, box_length, ev, ftol, converged, "converged" if converged else reason,
+                           certificate, escapes, time.perf_counter() - start)
 
-    def _load(self, positions, box_length):
-        """Load wrapped positions and the box; build or rebuild the Verlet list if due."""
-        if self.pairs is None:
-            if self.context is None:
-                self._create_context()
-            set_configuration(self.context, positions, box_length)
-            if hasattr(self.method, "set_pair_test"):
-                self.method.set_pair_test(1.0, NO_LIMIT)
-            return
-        if self.context is None:
-            loaded = contiguous_rings(positions, self.assembly.topology, box_length)
-            self.pairs.build(loaded, box_length)
-            self.pair_list_builds += 1
-            self._create_context()
-            self.method.set_pair_reference(loaded)
-        elif self._fresh_list:
-            loaded = contiguous_rings(positions, self.assembly.topology, box_length)
-            self._rebuild(loaded, box_length)
-        else:
-            loaded, displacement = self.pairs.nearest_images(positions, box_length)
-            reach = self.pairs.reach(box_length)
-            if displacement > reach or reach < _EARLY_REBUILD * self.pairs.skin / np.sqrt(8.0):
-                loaded = contiguous_rings(positions, self.assembly.topology, box_length)
-                self._rebuild(loaded, box_length)
-        self._fresh_list = False
-        set_configuration(self.context, loaded, box_length)
-        self.method.set_pair_test(box_length / self.pairs.reference_box,
-                                  self.pairs.reach(box_length))
+    def _descend(self, x, box_length, ftol, work):
+        """Device phase and polish, handing over until |F| < ftol or the budget is spent."""
+        target = self.switch if self.polish is not None else ftol
+        for _ in range(_MAX_ROUNDS):
+            outcome = self._device_run(x, box_length, max(target, ftol), work)
+            x, ev, reason = outcome.positions, outcome.evaluation, outcome.reason
+            if self.polish is None or not outcome.reached:
+                return x, ev, reason
+            t0 = time.perf_counter()
+            polished = self.polish.run(x, ev, box_length, ftol)
+            work.times["polish"] += time.perf_counter() - t0
+            work.solves += polished.solves
+            work.float64_evaluations += polished.evaluations
+            x, ev = polished.positions, polished.evaluation
+            if polished.reason == POLISHED:
+                return x, ev, "converged"
+            target = 0.1 * ev.fnorm
+            reason = f"polish: {polished.reason}"
+        return x, ev, reason
+
+    def _device_run(self, x, box_length, target, work):
+        """The device phase, then the fallback method if the first spent its budget."""
+        t0 = time.perf_counter()
+        remaining = max(1, self.max_iterations - work.primary_iterations)
+        outcome = self.device.run(x, box_length, target, remaining)
+        work.add(outcome, primary=True)
+        if not outcome.reached and self._fallback_method is not None:
+            if self._fallback is None:
+                self._fallback = DevicePhase(self.assembly, self._fallback_method,
+                                             *self._device_options)
+            remaining = max(1, self.max_iterations - work.fallback_iterations)
+            outcome = self._fallback.run(outcome.positions, box_length, target, remaining)
+            work.add(outcome, primary=False, method=self._fallback_method)
+        work.times["device"] += time.perf_counter() - t0
+        return outcome
 
     def restart(self):
-        """Make the next minimization start as a new Minimizer's would.
-
-        The Verlet list (and the periodic images it holds positions in) depends on
-        where it was last built, so two minimizers at the same configuration can
-        differ in the last bits. After ``restart`` the next call rebuilds the list
-        from its own start positions, exactly as a fresh Minimizer does: a protocol
-        that restarts at every checkpoint gives a resumed run bit-identical results.
-        """
+        """Make the next minimization start as a new Minimizer's would (see
+        :meth:`.device.DevicePhase.restart`): resumed runs stay bit-identical."""
+        self.device.restart()
         if self._fallback is not None:
             self._fallback.restart()
-        self._fresh_list = self.pairs is not None and self.context is not None
-
-    def _create_context(self):
-        with openmm_quietly():
-            self.context = openmm.Context(self.system, self.method.integrator,
-                                          self._platform, self._properties)
-        if self.method_name == "local" and _is_pocl(self.context):
-            raise ParameterError("method", "'local' (LocalEnergyMinimizer) crashes the process"
-                                 " on OpenCL through pocl in OpenMM 8.6.1; use platform"
-                                 " 'Reference' or another method")
-        if hasattr(self.method, "set_mask"):
-            self.method.set_mask(self.assembly.n_monomers)
-
-    def _rebuild(self, positions, box_length):
-        """New Verlet list from positions as they are (or will be) in the context."""
-        self.pairs.build(positions, box_length)
-        self.pair_list_builds += 1
-        with openmm_quietly():
-            self.context.reinitialize(preserveState=True)
-        self.method.set_pair_reference(positions)
-        self.method.set_pair_test(1.0, self.pairs.reach(box_length))
-
-    def _context_positions(self):
-        state = self.context.getState(getPositions=True)
-        return np.array(state.getPositions(asNumpy=True).value_in_unit(openmm.unit.nanometer))
 
 
-def _is_pocl(context):
-    if context.getPlatform().getName() != "OpenCL":
-        return False
-    name = context.getPlatform().getPropertyValue(context, "OpenCLPlatformName")
-    return "portable computing language" in name.lower() or "pocl" in name.lower()
+class _Work:
+    """Counters of one minimization, summed over its stages."""
+
+    def __init__(self, platform, method):
+        self.platform = platform
+        self.methods = [method]
+        self.primary_iterations = self.fallback_iterations = 0
+        self.iterations = self.force_evaluations = self.refinements = self.builds = 0
+        self.solves = self.float64_evaluations = 0
+        self.device_fnorm = float("nan")
+        self.times = {"device": 0.0, "polish": 0.0, "certify": 0.0}
+
+    def add(self, outcome, primary, method=None):
+        if primary:
+            self.primary_iterations += outcome.iterations
+        else:
+            self.fallback_iterations += outcome.iterations
+            if method not in self.methods:
+                self.methods.append(method)
+        self.iterations += outcome.iterations
+        self.force_evaluations += outcome.force_evaluations
+        self.refinements += outcome.refinements
+        self.builds += outcome.pair_list_builds
+        self.device_fnorm = outcome.device_fnorm
+
+    def result(self, x, box_length, ev, ftol, converged, reason, certificate, escapes, wall):
+        method = "+".join(self.methods) + ("+newton" if self.solves else "")
+        return MinimizationResult(
+            positions=x, box_length=box_length, fnorm=ev.fnorm, converged=converged, ftol=ftol,
+            iterations=self.iterations, force_evaluations=self.force_evaluations,
+            wall_time=wall, method=method, platform=self.platform, evaluation=ev,
+            device_fnorm=self.device_fnorm, refinements=self.refinements,
+            pair_list_builds=self.builds, stop_reason=reason, newton_solves=self.solves,
+            escapes=escapes, minimum=None if certificate is None else certificate.minimum,
+            lambda_min=float("nan") if certificate is None else certificate.lambda_min,
+            stage_times=dict(self.times))
 
 
 def _checked_positions(positions, n_monomers, box_length):

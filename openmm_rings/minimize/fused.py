@@ -8,8 +8,10 @@ CPU through pocl these are the whole cost of a force evaluation. One
 (m + 2 particles: the segment and one neighbour on each side) carries, for each
 monomer of the segment, its bending angle and the bond to its successor with that
 bond's WCA term; it is written on the x, y coordinates, so the only transcendental
-call per monomer is FENE's log. With u_i the bond vectors of the segment and
-q_i = |u_i|^2, the energy of a segment is (SPEC section 1, energies scaled by s)
+call per monomer is FENE's log. Each term's part comes from its module in
+:mod:`openmm_rings.potential` (``segment_term``). With u_i the bond vectors of the
+segment and q_i = |u_i|^2, the energy of a segment is (SPEC section 1, energies scaled
+by s)
 
     sum_j  -eps k_F R_F^2 ln(1 - q_j / (R_F sigma)^2)
          + [q_j < r_c^2] (4 eps (s6_j^2 - s6_j) + eps),   s6_j = (sigma^2 / q_j)^3
@@ -26,6 +28,7 @@ import numpy as np
 import openmm
 
 from openmm_rings.geometry import minimum_image
+from openmm_rings.potential import bending, fene, wca
 
 
 def fuse_ring_terms(system, topology, constants, segment, energy_scale=1.0):
@@ -53,9 +56,8 @@ def fuse_ring_terms(system, topology, constants, segment, energy_scale=1.0):
     """
     if not 1 <= segment <= int(topology.ring_sizes.min()) - 2:
         raise ValueError(f"segment must be in [1, smallest ring - 2], got {segment}")
-    c = constants
-    parameters = {"eps": c.epsilon * energy_scale, "kF": c.fene_k, "RF": c.fene_r_max,
-                  "sig": c.sigma, "rc": c.wca_cutoff}
+    parameters = {**wca.parameters(constants, energy_scale),
+                  **fene.parameters(constants, energy_scale), "rc": constants.wca_cutoff}
     stiffness = topology.angle_K * energy_scale
     kinds = (openmm.CustomBondForce, openmm.CustomAngleForce)
     replaced = [k for k in range(system.getNumForces()) if isinstance(system.getForce(k), kinds)]
@@ -83,12 +85,12 @@ def segment_energy(length):
     Bond vector u_i runs from particle p(i+1) to p(i+2), i = 0 ... length; monomer j
     (particle p(j+1)) has the angle between u_(j-1) and u_j and the bond u_j.
     """
-    terms = []
+    terms, definitions = [], []
     for j in range(1, length + 1):
-        terms += [f"-eps*kF*RF^2*log(1 - q{j}/(RF*sig)^2)",
-                  f"step(rc^2 - q{j})*(4*eps*(s{j}^2 - s{j}) + eps)",
-                  f"K{j}*(1 - (ux{j - 1}*ux{j} + uy{j - 1}*uy{j})/sqrt(q{j - 1}*q{j}))"]
-    definitions = [f"s{j} = (sig^2/q{j})^3" for j in range(1, length + 1)]
+        for term in (fene, wca, bending):
+            expression, needs = term.segment_term(j)
+            terms.append(expression)
+            definitions += needs
     definitions += [f"q{i} = ux{i}^2 + uy{i}^2" for i in range(length + 1)]
     definitions += [f"u{axis}{i} = {axis}{i + 2} - {axis}{i + 1}"
                     for i in range(length + 1) for axis in "xy"]

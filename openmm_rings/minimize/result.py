@@ -21,7 +21,8 @@ class MinimizationResult:
         2-norm of the global force vector (x and y of every monomer), re-measured by
         the numpy double-precision evaluator on ``positions``.
     converged : bool
-        ``fnorm < ftol``. Never set from the platform's own force norm alone.
+        ``fnorm < ftol`` and ``minimum``. Never set from the platform's own force norm
+        alone, nor for a saddle.
     ftol : float
         The tolerance asked for.
     iterations : int
@@ -45,6 +46,18 @@ class MinimizationResult:
         Verlet pair lists built during this minimization.
     stop_reason : str
         Why the last stage stopped (``"converged"``, ``"iteration budget spent"``, ...).
+    newton_solves : int
+        Newton steps (sparse factorizations) of the polish stage.
+    escapes : int
+        Saddles escaped along their lowest eigenvector.
+    minimum : bool or None
+        The exact Hessian's verdict at ``positions`` (no eigenvalue below -tol); None
+        when the force tolerance was not reached and nothing was certified.
+    lambda_min : float
+        Lowest Hessian eigenvalue apart from the exact zero modes (NaN when not
+        computed): it goes to 0 at an instability.
+    stage_times : dict
+        Seconds spent in the ``device``, ``polish`` and ``certify`` stages.
     """
 
     positions: np.ndarray
@@ -62,6 +75,11 @@ class MinimizationResult:
     refinements: int
     pair_list_builds: int
     stop_reason: str
+    newton_solves: int = 0
+    escapes: int = 0
+    minimum: bool | None = None
+    lambda_min: float = float("nan")
+    stage_times: dict | None = None
 
     @property
     def energy(self):

@@ -24,7 +24,8 @@ def test_reaches_tolerance(overlapping, platform_name, method):
     assert result.fnorm == pytest.approx(check.fnorm, rel=1e-12)
     assert result.pressure == pytest.approx(check.pressure, rel=1e-12)
     assert result.iterations > 0 and result.force_evaluations >= result.iterations
-    assert result.platform == platform_name and result.method == method
+    assert result.platform == platform_name and result.method.split("+")[0] == method
+    assert result.minimum is True and result.lambda_min > 0
 
 
 @pytest.mark.parametrize("method", ["fire", "cg"])
@@ -42,17 +43,23 @@ def test_jammed_quench(jammed, platform_name, method):
 
 @pytest.mark.parametrize("method", ["fire", "cg"])
 def test_quasistatic_step(jammed_minimum, step, platform_name, method):
-    """One step L -> 0.999 L from a jammed minimum converges to the same state for all.
+    """One step L -> 0.999 L from a jammed minimum: every method, with and without the
+    Newton polish, reaches the minimum Reference FIRE alone reaches.
 
-    Tolerance: pressure 1e-6 relative to the Reference FIRE result (|F| < 1e-7 against
-    stiffnesses ~1e3 pins the positions far more tightly than that).
+    Tolerance: energy 1e-10 relative and pressure 1e-6 relative to FIRE alone (|F| < 1e-7
+    against stiffnesses ~1e3 pins the positions far more tightly than that).
     """
     assembly, positions, length = jammed_minimum
     start, new_length = step(positions, length, 0.999)
-    result = minimize(assembly, start, new_length, method=method, platform=platform_name)
-    reference = minimize(assembly, start, new_length, platform="Reference")
-    assert result.converged and reference.converged
-    assert result.pressure == pytest.approx(reference.pressure, rel=1e-6)
+    reference = minimize(assembly, start, new_length, platform="Reference", polish="none")
+    assert reference.converged and reference.newton_solves == 0
+    for polish in ("newton", "none"):
+        result = minimize(assembly, start, new_length, method=method, platform=platform_name,
+                          polish=polish)
+        assert result.converged and result.minimum
+        assert (result.newton_solves > 0) == (polish == "newton")
+        assert result.energy == pytest.approx(reference.energy, rel=1e-10)
+        assert result.pressure == pytest.approx(reference.pressure, rel=1e-6)
     assert np.all(result.positions[:, 2] == 0.0)
 
 
@@ -74,7 +81,7 @@ def test_fallback_continues(overlapping):
     """An exhausted budget hands the state to the fallback method, which converges."""
     assembly, positions, length = overlapping
     result = minimize(assembly, positions, length, method="fire", fallback="cg",
-                      platform="Reference", max_iterations=150)
+                      platform="Reference", max_iterations=150, polish="none")
     assert result.method == "fire+cg" and result.converged
     assert 150 < result.iterations <= 300
 
@@ -86,9 +93,9 @@ def test_unconfirmed_device_convergence_is_flagged(overlapping):
     number of times and then reports converged=False.
     """
     assembly, positions, length = overlapping
-    minimizer = Minimizer(assembly, platform="Reference", refinements=2)
-    loose = minimizer.method.set_target
-    minimizer.method.set_target = lambda ftol: loose(1e3 * FTOL)
+    minimizer = Minimizer(assembly, platform="Reference", refinements=2, polish="none")
+    loose = minimizer.device.method.set_target
+    minimizer.device.method.set_target = lambda ftol: loose(1e3 * FTOL)
     result = minimizer.minimize(positions, length, ftol=FTOL)
     assert not result.converged
     assert result.refinements == 2
@@ -118,10 +125,11 @@ def test_context_reuse_across_box_changes(jammed_minimum, step, platform_name):
 def test_local_is_verified(overlapping):
     """The LocalEnergyMinimizer result is re-measured like any other."""
     assembly, positions, length = overlapping
-    result = minimize(assembly, positions, length, method="local", platform="Reference")
+    result = minimize(assembly, positions, length, method="local", platform="Reference",
+                      polish="none")
     fnorm = assembly.evaluate(result.positions, length).fnorm
     assert result.fnorm == pytest.approx(fnorm, rel=1e-12)
-    assert result.converged == (fnorm < FTOL)
+    assert result.converged == (fnorm < FTOL and result.minimum)
     assert result.iterations > 0
 
 
@@ -129,6 +137,10 @@ def test_rejects_bad_input(overlapping):
     assembly, positions, length = overlapping
     with pytest.raises(ValueError):
         Minimizer(assembly, method="bfgs")
+    with pytest.raises(ValueError, match="polish"):
+        Minimizer(assembly, polish="bfgs")
+    with pytest.raises(ValueError, match="switch"):
+        Minimizer(assembly, switch=0.0)
     lifted = positions.copy()
     lifted[0, 2] = 1e-3
     with pytest.raises(ValueError):
@@ -141,5 +153,5 @@ def test_system_forces_without_pair_list(overlapping):
     assembly, positions, length = overlapping
     minimizer = Minimizer(assembly, platform="Reference", pair_list=False)
     result = minimizer.minimize(positions, length)
-    assert minimizer.pairs is None and result.pair_list_builds == 0
+    assert minimizer.device.pairs is None and result.pair_list_builds == 0
     assert result.converged and assembly.evaluate(result.positions, length).fnorm < FTOL

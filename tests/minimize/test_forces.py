@@ -5,17 +5,17 @@ import openmm
 import pytest
 
 from openmm_rings.geometry import minimum_image
-from openmm_rings.minimize import Minimizer
+from openmm_rings.minimize.device import DevicePhase
 from openmm_rings.minimize.fused import contiguous_rings
 from openmm_rings.platform import read_evaluation, set_configuration
 
 
-def _device_forces(minimizer, positions, box_length):
-    minimizer.pairs.build(positions, box_length)
-    context = openmm.Context(minimizer.system, openmm.VerletIntegrator(0.001),
-                             minimizer._platform, minimizer._properties)
+def _device_forces(device, positions, box_length):
+    device.pairs.build(positions, box_length)
+    context = openmm.Context(device.system, openmm.VerletIntegrator(0.001),
+                             device._platform, device._properties)
     set_configuration(context, positions, box_length)
-    return read_evaluation(context, minimizer.energy_scale)
+    return read_evaluation(context, device.energy_scale)
 
 
 @pytest.mark.parametrize("segment", [0, 1, 4, 14])
@@ -26,7 +26,7 @@ def test_forces_match_numpy(overlapping, platform_name, segment):
     rounding at energy scale 1024 is ~1e-12 absolute) and 1e-12 relative on energy.
     """
     assembly, positions, length = overlapping
-    minimizer = Minimizer(assembly, platform=platform_name, segment=segment)
+    minimizer = DevicePhase(assembly, platform=platform_name, segment=segment)
     loaded = contiguous_rings(positions, assembly.topology, length)
     device = _device_forces(minimizer, loaded, length)
     ref = assembly.evaluate(positions, length)
@@ -41,7 +41,7 @@ def test_pair_list_excludes_bonded_pairs(overlapping):
     assembly, positions, length = overlapping
     bonded = {tuple(sorted(b)) for b in assembly.topology.bonds.tolist()}
     for segment, expected in ((4, 0), (0, len(bonded))):
-        minimizer = Minimizer(assembly, platform="Reference", segment=segment)
+        minimizer = DevicePhase(assembly, platform="Reference", segment=segment)
         minimizer.pairs.build(positions, length)
         force = minimizer.system.getForce(minimizer.system.getNumForces() - 1)
         pairs = {tuple(sorted(force.getBondParameters(k)[:2])) for k in range(force.getNumBonds())}

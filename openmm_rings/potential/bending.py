@@ -1,0 +1,105 @@
+"""The bending term K (1 + cos theta) at every angle (a, b, c) of a ring, K per angle.
+
+theta is the interior angle at b between u = r_a - r_b and v = r_c - r_b (straight:
+theta = pi, U = 0). With A = 1 / (|u| |v|) and c = u . v A,
+
+    dc/du = A v - c u / |u|^2 = g_u,     dc/dv = A u - c v / |v|^2 = g_v,
+    d^2c/du du^T = -A (u v^T + v u^T) / |u|^2 + 3 c u u^T / |u|^4 - c I / |u|^2,
+    d^2c/du dv^T = A I - A u u^T / |u|^2 - A v v^T / |v|^2 + c u v^T / (|u|^2 |v|^2),
+
+(and u <-> v for d^2c/dv dv^T). Since u = r_a - r_b and v = r_c - r_b, forces are
+F_a = -K g_u, F_c = -K g_v, F_b = -(F_a + F_c), and the 6 x 6 Hessian block over
+(r_a, r_b, r_c) is T^T (K d^2c) T with T = [[I, -I, 0], [0, -I, I]].
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+EXPRESSION = "K*(1+cos(theta))"
+"""OpenMM energy of one angle (``CustomAngleForce`` with the per-angle parameter K)."""
+
+def _col(x):
+    """(M,) -> (M, 1, 1), to scale a stack of matrices."""
+    return x[:, None, None]
+
+
+_T = np.array([[1.0, -1.0, 0.0], [0.0, -1.0, 1.0]])
+"""(u, v) from (r_a, r_b, r_c), per axis."""
+
+
+def segment_term(j):
+    """The bending term of a fused segment's monomer j (bond vectors u{j-1}, u{j}).
+
+    In a segment u_i runs along the ring, so the interior angle has
+    cos theta = -u_{j-1} . u_j / (|u_{j-1}| |u_j|).
+
+    Returns
+    -------
+    term : str
+    definitions : list of str
+    """
+    return (f"K{j}*(1 - (ux{j - 1}*ux{j} + uy{j - 1}*uy{j})/sqrt(q{j - 1}*q{j}))", [])
+
+
+@dataclass(frozen=True, eq=False)
+class AngleTerms:
+    """The bending term evaluated on every angle, reduced units.
+
+    Attributes
+    ----------
+    angles : ndarray of int, shape (M, 3)
+        Monomers (a, b, c), b the vertex.
+    u, v : ndarray, shape (M, 2)
+        Minimum-image r_a - r_b and r_c - r_b.
+    K : ndarray, shape (M,)
+    """
+
+    angles: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    K: np.ndarray
+
+    @property
+    def _norms(self):
+        uu = np.sum(self.u * self.u, axis=1)
+        vv = np.sum(self.v * self.v, axis=1)
+        a = 1.0 / np.sqrt(uu * vv)
+        return uu, vv, a, np.sum(self.u * self.v, axis=1) * a
+
+    def energy(self):
+        """U of each angle, shape (M,)."""
+        return self.K * (1.0 + self._norms[3])
+
+    def forces(self):
+        """F_a and F_c of each angle, each shape (M, 2) (F_b = -(F_a + F_c))."""
+        uu, vv, a, c = self._norms
+        g_u = a[:, None] * self.v - (c / uu)[:, None] * self.u
+        g_v = a[:, None] * self.u - (c / vv)[:, None] * self.v
+        return -self.K[:, None] * g_u, -self.K[:, None] * g_v
+
+    def virials(self):
+        """(r_a - r_b) . F_a + (r_c - r_b) . F_c of each angle, shape (M,)."""
+        f_a, f_c = self.forces()
+        return np.sum(self.u * f_a, axis=1) + np.sum(self.v * f_c, axis=1)
+
+    def hessian_blocks(self):
+        """6 x 6 blocks over (x_a, y_a, x_b, y_b, x_c, y_c), shape (M, 6, 6)."""
+        uu, vv, a, c = self._norms
+        u, v = self.u, self.v
+        eye = np.eye(2)[None]
+        uuT = u[:, :, None] * u[:, None, :]
+        vvT = v[:, :, None] * v[:, None, :]
+        uvT = u[:, :, None] * v[:, None, :]
+        sym = uvT + np.swapaxes(uvT, 1, 2)
+        h_uu = -_col(a / uu) * sym + _col(3 * c / uu**2) * uuT - _col(c / uu) * eye
+        h_vv = -_col(a / vv) * sym + _col(3 * c / vv**2) * vvT - _col(c / vv) * eye
+        h_uv = _col(a) * (eye - uuT / _col(uu) - vvT / _col(vv)) + _col(c / (uu * vv)) * uvT
+        h = np.zeros((len(u), 2, 2, 2, 2))  # [m, (u|v), axis, (u|v), axis]
+        h[:, 0, :, 0, :] = h_uu
+        h[:, 1, :, 1, :] = h_vv
+        h[:, 0, :, 1, :] = h_uv
+        h[:, 1, :, 0, :] = np.swapaxes(h_uv, 1, 2)
+        # (u|v) -> (a|b|c): T^T h T on the first index of each axis pair
+        full = np.einsum("pi,mpxqy,qj->mixjy", _T, h, _T) * _col(self.K)[..., None, None]
+        return full.reshape(len(u), 6, 6)

@@ -1,0 +1,58 @@
+"""Central pair terms U(r) = phi(q), q = r^2: forces, virial and Hessian blocks, float64.
+
+With d = r_i - r_j (minimum image) and phi', phi'' the derivatives in q,
+
+    F_i = -F_j = -2 phi' d,         r . F = d . F_i = -2 phi' q,
+    d^2 U / dd dd^T = 2 phi' I + 4 phi'' d d^T        (the 2 x 2 block h),
+
+and the 4 x 4 Hessian block over (r_i, r_j) is [[h, -h], [-h, h]]. A term module
+(:mod:`.wca`, :mod:`.fene`) provides ``phi(q, constants) -> (phi, phi', phi'')``.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class CentralTerms:
+    """One central term evaluated on a set of pairs, reduced units.
+
+    Attributes
+    ----------
+    pairs : ndarray of int, shape (M, 2)
+        Monomer indices (i, j).
+    d : ndarray, shape (M, 2)
+        Minimum-image separations r_i - r_j.
+    energy : ndarray, shape (M,)
+        U of each pair.
+    dphi, d2phi : ndarray, shape (M,)
+        First and second derivatives of U in q = r^2.
+    """
+
+    pairs: np.ndarray
+    d: np.ndarray
+    energy: np.ndarray
+    dphi: np.ndarray
+    d2phi: np.ndarray
+
+    @classmethod
+    def evaluate(cls, term, pairs, d, constants):
+        """Evaluate ``term.phi`` on the pairs' separations ``d``, shape (M, 2)."""
+        energy, dphi, d2phi = term.phi(np.sum(d * d, axis=1), constants)
+        return cls(pairs, d, energy, dphi, d2phi)
+
+    def forces_on_first(self):
+        """F_i of each pair, shape (M, 2) (F_j = -F_i)."""
+        return -2.0 * self.dphi[:, None] * self.d
+
+    def virials(self):
+        """r . F of each pair, shape (M,)."""
+        return -2.0 * self.dphi * np.sum(self.d * self.d, axis=1)
+
+    def hessian_blocks(self):
+        """2 x 2 blocks h = d^2 U / dd dd^T of each pair, shape (M, 2, 2)."""
+        h = 4.0 * self.d2phi[:, None, None] * self.d[:, :, None] * self.d[:, None, :]
+        h[:, 0, 0] += 2.0 * self.dphi
+        h[:, 1, 1] += 2.0 * self.dphi
+        return h
