@@ -1,9 +1,9 @@
 """The OpenMM System of a ring assembly: WCA, FENE and per-angle cosine bending.
 
 Each force's expression and parameters come from its term's module in
-:mod:`openmm_rings.potential`. Reduced units map onto OpenMM's as sigma -> 1 nm, epsilon -> 1 kJ/mol, monomer
-mass -> 1 amu, so numbers pass through unchanged; units are stripped at the API
-boundary (:mod:`openmm_rings.platform`).
+:mod:`openmm_rings.potential`. Reduced units map onto OpenMM's as sigma -> 1 nm,
+epsilon -> 1 kJ/mol, monomer mass -> 1 amu, so numbers pass through unchanged; units
+are stripped at the API boundary (:mod:`openmm_rings.platform`).
 
 Force groups: 0 WCA (``CustomNonbondedForce``, ``CutoffPeriodic``, no exclusions),
 1 FENE (``CustomBondForce``), 2 bending (``CustomAngleForce`` with a per-angle K).

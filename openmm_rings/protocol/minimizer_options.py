@@ -10,6 +10,7 @@ import inspect
 
 from openmm_rings.errors import ParameterError
 from openmm_rings.minimize import METHODS, Minimizer
+from openmm_rings.minimize.engine import POLISHES
 
 _NOT_OPTIONS = {"self", "assembly", "platform", "energy_scale", "method_options"}
 
@@ -48,6 +49,11 @@ def validate_options(raw, path="step.minimizer"):
     if method not in METHODS:
         raise ParameterError(
             f"{path}.method", f"must be one of {', '.join(METHODS)}, got {method!r}"
+        )
+    polish = raw.get("polish", engine["polish"])
+    if polish not in POLISHES:
+        raise ParameterError(
+            f"{path}.polish", f"must be one of {', '.join(POLISHES)}, got {polish!r}"
         )
     allowed = {**engine, **_parameters(METHODS[method].__init__, _NOT_OPTIONS)}
     resolved = {}

@@ -29,8 +29,12 @@ COLUMNS = (
     "iterations",
     "force_evaluations",
     "wall_s",
+    "newton_solves",
+    "lambda_min",
 )
-"""Columns of ``observables.csv``; energies are per monomer, everything reduced."""
+"""Columns of ``observables.csv``; energies are per monomer, everything reduced.
+``lambda_min`` is the lowest Hessian eigenvalue apart from the exact zero modes
+(NaN when not computed or the step did not converge)."""
 
 
 def state_observables(assembly, positions, box_length, evaluation):

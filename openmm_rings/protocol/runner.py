@@ -399,6 +399,8 @@ class Run:
             iterations=result.iterations,
             force_evaluations=result.force_evaluations,
             wall_s=result.wall_time,
+            newton_solves=result.newton_solves,
+            lambda_min=result.lambda_min,
         )
         return row
 

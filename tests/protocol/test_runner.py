@@ -149,6 +149,12 @@ def _bad(tmp_path, text):
             ),
             "step.minimizer.dt_mx",
         ),
+        (
+            lambda t: t.replace(
+                "platform: Reference", "platform: Reference, minimizer: {polish: lbfgs}"
+            ),
+            "step.minimizer.polish",
+        ),
         (lambda t: t.replace("initial: {", "initial: {density: 5.0, "), "initial.density"),
     ],
 )
