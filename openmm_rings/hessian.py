@@ -6,13 +6,15 @@ a central pair (WCA, FENE) the 2 x 2 block h at (i, i) and (j, j) and -h at (i, 
 (j, i); an angle its 6 x 6 block over (a, b, c). Blocks are summed as COO triplets into
 a CSR matrix (duplicates added), so the matrix is symmetric to rounding.
 
-The exact zero modes (SPEC section 3) are the two global translations and, for every
-ring without a contact, its own two translations and its rotation about its centre:
-:func:`zero_modes` returns them as an orthonormal basis.
+The exact zero modes (SPEC section 3) are the rigid motions of every cluster of rings in
+contact only with each other (a ring without a contact is such a cluster; a single
+cluster spanning the box keeps only the two global translations): :func:`zero_modes`
+returns them as an orthonormal basis.
 """
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from openmm_rings import reference
 from openmm_rings.geometry import minimum_image, wrap
@@ -62,8 +64,11 @@ def _add_blocks(particles, blocks, rows, cols, values):
     values.append(blocks.reshape(len(particles), size * size).ravel())
 
 
-def free_rings(topology, constants, positions, box_length):
-    """Rings without a contact: no monomer closer than the WCA cutoff to another ring's.
+def ring_clusters(topology, constants, positions, box_length):
+    """Clusters of rings in contact: connected components of the ring contact graph.
+
+    Two rings are in contact when any monomer pair between them is closer than the
+    WCA cutoff (SPEC section 5). A ring without a contact is a cluster of its own.
 
     Parameters
     ----------
@@ -74,26 +79,37 @@ def free_rings(topology, constants, positions, box_length):
 
     Returns
     -------
-    ndarray of int
-        Ring indices, ascending.
+    ndarray of int, shape (n_rings,)
+        Cluster label of each ring, 0 ... n_clusters - 1.
     """
     xy = wrap(np.asarray(positions, dtype=float)[:, :2], box_length)
     pairs, _ = reference.pair_terms(xy, box_length, constants)
     ring = topology.ring_index
     between = ring[pairs[:, 0]] != ring[pairs[:, 1]]
-    touching = np.zeros(topology.n_rings, dtype=bool)
-    touching[ring[pairs[between].ravel()]] = True
-    return np.flatnonzero(~touching)
+    a, b = ring[pairs[between, 0]], ring[pairs[between, 1]]
+    n = topology.n_rings
+    graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
 
 
-def zero_modes(topology, constants, positions, box_length):
+def free_rings(topology, constants, positions, box_length):
+    """Rings without a contact (clusters of one ring), ascending indices."""
+    labels = ring_clusters(topology, constants, positions, box_length)
+    return np.flatnonzero(np.bincount(labels)[labels] == 1)
+
+
+def zero_modes(topology, constants, positions, box_length, matrix=None, tolerance=None):
     """Orthonormal basis of the Hessian's exact zero modes (SPEC section 3).
 
-    The two global translations and, for each ring without a contact
-    (:func:`free_rings`), its two translations and its rotation about its centre. The
-    free rings' modes have disjoint supports; the global translations, restricted to
-    the monomers of rings in contact, complete the set orthogonally (they are dropped
-    when every ring is free: they are then sums of the rings' translations).
+    SPEC names the two global translations and the three rigid modes of each ring
+    without a contact. The same holds for any cluster of rings in contact with each
+    other and with no other ring (:func:`ring_clusters`): nothing it touches resists
+    its rigid motion. So each cluster contributes its two translations (whose sum over
+    clusters is the global translation) and its rotation about its centre, unless the
+    cluster wraps the periodic box (then the rotation strains it: the rotation is kept
+    only where ``|H r| < tolerance`` for the unit rotation r). With one cluster of rings
+    this is SPEC's count; the general rule matters in unjammed states, where touching
+    pairs of rings would otherwise pass for soft modes with lambda ~ 1e-14.
 
     Parameters
     ----------
@@ -101,16 +117,21 @@ def zero_modes(topology, constants, positions, box_length):
     constants : openmm_rings.model.ModelConstants
     positions : ndarray, shape (N, 3) or (N, 2)
     box_length : float
+    matrix : scipy.sparse matrix, optional
+        The Hessian at ``positions`` (computed when needed and not given).
+    tolerance : float, optional
+        Largest |H r| of a rotation kept as a zero mode; 1e-8 x max diag H by default.
 
     Returns
     -------
     scipy.sparse.csc_matrix, shape (2N, k)
-        Orthonormal columns: k = 3 n_free + 2 (k = 3 n_free when every ring is free).
+        Orthonormal columns (disjoint supports, or orthogonal within a cluster).
     """
     xy = wrap(np.asarray(positions, dtype=float)[:, :2], box_length)
-    free = free_rings(topology, constants, xy, box_length)
-    offsets, sizes = topology.ring_offsets, topology.ring_sizes
+    labels = ring_clusters(topology, constants, xy, box_length)
+    monomer_label = labels[topology.ring_index]
     rows, cols, values = [], [], []
+    rotations = []
 
     def add(monomers, vectors):
         """One column: ``vectors`` (len(monomers), 2) on ``monomers``, normalised."""
@@ -118,19 +139,43 @@ def zero_modes(topology, constants, positions, box_length):
         cols.append(np.full(2 * len(monomers), len(rows) - 1))
         values.append((vectors / np.linalg.norm(vectors)).ravel())
 
-    in_contact = np.ones(topology.n_monomers, dtype=bool)
-    for k in free:
-        members = np.arange(offsets[k], offsets[k] + sizes[k])
-        in_contact[members] = False
-        steps = minimum_image(np.diff(xy[members], axis=0), box_length)
-        whole = np.vstack([np.zeros((1, 2)), np.cumsum(steps, axis=0)])
-        rel = whole - whole.mean(axis=0)
+    whole = _unwrapped_clusters(topology, constants, xy, box_length)
+    for label in range(labels.max() + 1):
+        members = np.flatnonzero(monomer_label == label)
         for axis in range(2):
             add(members, np.eye(2)[np.full(len(members), axis)])
+        rel = whole[members] - whole[members].mean(axis=0)
         add(members, np.column_stack([-rel[:, 1], rel[:, 0]]))
-    contacting = np.flatnonzero(in_contact)
-    if len(contacting):
-        for axis in range(2):
-            add(contacting, np.eye(2)[np.full(len(contacting), axis)])
-    return sp.csc_matrix((np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(2 * topology.n_monomers, len(rows)))
+        rotations.append(len(rows) - 1)
+    n = 2 * topology.n_monomers
+    modes = sp.csc_matrix((np.concatenate(values), (np.concatenate(rows),
+                                                    np.concatenate(cols))), shape=(n, len(rows)))
+    if matrix is None:
+        matrix = hessian(topology, constants, xy, box_length)
+    if tolerance is None:
+        tolerance = 1e-8 * matrix.diagonal().max()
+    residual = np.sqrt(np.asarray((matrix @ modes[:, rotations]).power(2).sum(axis=0))).ravel()
+    keep = np.ones(modes.shape[1], dtype=bool)
+    keep[np.array(rotations)[residual >= tolerance]] = False
+    return modes[:, np.flatnonzero(keep)]
+
+
+def _unwrapped_clusters(topology, constants, xy, box_length):
+    """Coordinates with every cluster made whole: each monomer at minimum image from the
+    one it was reached from, walking bonds and contacts breadth first. Shape (N, 2)."""
+    pairs, _ = reference.pair_terms(xy, box_length, constants)
+    links = np.vstack([topology.bonds, pairs])
+    n = topology.n_monomers
+    graph = sp.coo_matrix((np.ones(len(links)), (links[:, 0], links[:, 1])), shape=(n, n))
+    graph = (graph + graph.T).tocsr()
+    whole = xy.copy()
+    seen = np.zeros(n, dtype=bool)
+    for root in range(n):
+        if seen[root]:
+            continue
+        order, parent = breadth_first_order(graph, root, directed=False)
+        seen[order] = True
+        for node in order[1:]:
+            up = parent[node]
+            whole[node] = whole[up] + minimum_image(xy[node] - xy[up], box_length)
+    return whole

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from openmm_rings import Assembly
-from openmm_rings.hessian import free_rings, hessian, zero_modes
+from openmm_rings.hessian import free_rings, hessian, ring_clusters, zero_modes
 from openmm_rings.potential import bending, fene, wca
 
 
@@ -124,3 +124,28 @@ def test_free_rings_carry_three_rigid_modes_each():
     assert np.abs(matrix @ modes).max() <= 1e-12 * abs(matrix).max()
     spectrum = np.linalg.eigvalsh(matrix.toarray())
     assert np.sum(np.abs(spectrum) < 1e-9) == 12 and spectrum[12] > 1.0
+
+
+def test_a_cluster_of_touching_rings_moves_rigidly():
+    """Two 16-gons whose nearest monomers sit 1e-9 inside the WCA cutoff, and a third ring
+    far away: two clusters, each with two translations and a rotation (6 zero modes,
+    |H z| below 1e-8 of the largest entry: the contact force is ~6e-8)."""
+    n = 16
+    probe = Assembly.generate("M0", n_rings=1, mean_monomers=n, packing_fraction=0.1, seed=1)
+    radius = probe.constants.equilibrium_bond_length() / (2 * np.sin(np.pi / n))
+    angle = 2 * np.pi * np.arange(n) / n
+    ring = np.column_stack([radius * np.cos(angle), radius * np.sin(angle)])
+    gap = 2 * radius + probe.constants.wca_cutoff - 1e-9
+    positions = np.zeros((3 * n, 3))
+    positions[:n, :2] = ring + [10.0, 10.0]
+    positions[n:2 * n, :2] = ring + [10.0 + gap, 10.0]
+    positions[2 * n:, :2] = ring + [30.0, 30.0]
+    assembly = Assembly.from_arrays([n] * 3, [100.0] * 3, 45.0, positions)
+    args = (assembly.topology, assembly.constants, positions, 45.0)
+    labels = ring_clusters(*args)
+    assert labels[0] == labels[1] != labels[2]
+    matrix = hessian(*args)
+    modes = zero_modes(*args).toarray()
+    assert modes.shape[1] == 6
+    np.testing.assert_allclose(modes.T @ modes, np.eye(6), atol=1e-14)
+    assert np.abs(matrix @ modes).max() <= 1e-8 * abs(matrix).max()

@@ -90,7 +90,8 @@ class Certifier:
     def _lowest(self, h, positions, box_length, factor, shift, vector=False):
         """Lowest eigenvalue off the zero modes, by shift-invert with ``factor`` (H + shift I)."""
         asm = self.assembly
-        z = zero_modes(asm.topology, asm.constants, positions, box_length)
+        z = zero_modes(asm.topology, asm.constants, positions, box_length, matrix=h,
+                       tolerance=self.rtol * h.diagonal().max())
         zt = z.T.tocsr()
 
         def project(x):

@@ -162,13 +162,18 @@ class Minimizer:
                            certificate, escapes, time.perf_counter() - start)
 
     def _descend(self, x, box_length, ftol, work):
-        """Device phase and polish, handing over until |F| < ftol or the budget is spent."""
+        """Device phase and polish, handing over until |F| < ftol or the budget is spent.
+
+        After :data:`_MAX_ROUNDS` hand-overs the device phase finishes alone.
+        """
         target = self.switch if self.polish is not None else ftol
-        for _ in range(_MAX_ROUNDS):
-            outcome = self._device_run(x, box_length, max(target, ftol), work)
+        for round_ in range(_MAX_ROUNDS + 1):
+            last = self.polish is None or round_ == _MAX_ROUNDS
+            outcome = self._device_run(x, box_length, ftol if last else max(target, ftol), work)
             x, ev, reason = outcome.positions, outcome.evaluation, outcome.reason
-            if self.polish is None or not outcome.reached:
+            if last or not outcome.reached:
                 return x, ev, reason
+            handed = ev.fnorm
             t0 = time.perf_counter()
             polished = self.polish.run(x, ev, box_length, ftol)
             work.times["polish"] += time.perf_counter() - t0
@@ -177,9 +182,8 @@ class Minimizer:
             x, ev = polished.positions, polished.evaluation
             if polished.reason == POLISHED:
                 return x, ev, "converged"
-            target = 0.1 * ev.fnorm
-            reason = f"polish: {polished.reason}"
-        return x, ev, reason
+            target = 0.1 * min(handed, ev.fnorm)
+        raise AssertionError("unreachable")
 
     def _device_run(self, x, box_length, target, work):
         """The device phase, then the fallback method if the first spent its budget."""

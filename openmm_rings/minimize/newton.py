@@ -1,19 +1,24 @@
 """The polish stage: Newton steps with the exact sparse Hessian, in double precision.
 
 From a state the device phase brought below the switch norm, each step solves
-(H + mu s I) p = -g (s the stiffest scale, max diag H; mu = ``shift``) with one sparse
-factorization (:mod:`.factor`). g has its mean removed per axis (the total force is
-zero analytically; its rounding would otherwise drive the translation zero modes
-through 1 / mu). The step is capped at ``max_step`` per monomer and backtracked
-(halving) until the force norm falls, |F(x + t p)|^2 <= (1 - 1e-4 t) |F(x)|^2, and the
-energy does not rise beyond its rounding noise. Energies alone cannot steer here (their
-differences fall below rounding at |F| ~ 1e-4, which is why OpenMM's L-BFGS stalls), but
-Newton's direction makes |F| a valid merit function.
+(H + mu s I) p = -g (s the stiffest scale, max diag H) with one sparse factorization
+(:mod:`.factor`). The damping mu (Levenberg-Marquardt) starts at ``shift`` and is raised
+tenfold until the factorization has no negative pivot, so that H + mu s I is positive
+definite and p a descent direction; it falls back tenfold after every full step. g has
+its mean removed per axis (the total force is zero analytically; its rounding would
+otherwise drive the translation zero modes through 1 / mu). The step is capped at
+``max_step`` per monomer and backtracked (halving): on the energy (Armijo) while the
+predicted decrease g . p stands well above the energy's rounding noise, and below that
+on |F|, |F(x + t p)|^2 <= (1 - 1e-4 t) |F(x)|^2 with the energy not rising beyond its
+noise. Energies alone cannot steer the last decades (their differences fall below
+rounding at |F| ~ 1e-4, which is why OpenMM's L-BFGS stalls), but a positive definite
+Newton direction makes |F| a valid merit function there.
 
-Newton converges to whatever stationary point is near, a saddle included: the
-certification stage (:mod:`.certify`) decides. When no step is accepted, or the
-direction is not one of descent (H indefinite), the stage stops and hands back to the
-device phase.
+Right after an affine step, compressed rings sit on negative curvature (their
+buckling modes): a state that needs more damping than ``max_shift``, or that does not
+halve |F| within ``patience`` solves, is handed back to the device phase. Newton with
+a small damping can still converge to a saddle whose negative eigenvalues are smaller
+than mu s: the certification stage (:mod:`.certify`) decides.
 """
 
 from dataclasses import dataclass
@@ -52,26 +57,34 @@ class PolishOutcome:
 
 
 class NewtonPolish:
-    """Newton steps on the exact Hessian until |F|_2 < ftol.
+    """Levenberg-Marquardt-damped Newton steps on the exact Hessian until |F|_2 < ftol.
 
     Parameters
     ----------
     assembly : openmm_rings.Assembly
     max_solves : int
-        Newton steps per call.
+        Factorizations per call.
     shift : float
-        mu: the shift relative to the stiffest scale.
+        Smallest damping mu, relative to the stiffest scale.
+    max_shift : float
+        Largest damping (relative): a state that needs more is far from any minimum's
+        basin of quadratic convergence, and the stage hands back to the device phase.
     max_step : float
         Largest displacement of one monomer in one step (reduced length).
+    patience : int
+        Solves allowed without halving |F| before the stage hands back.
     """
 
     name = "newton"
 
-    def __init__(self, assembly, max_solves=30, shift=1e-10, max_step=0.3):
+    def __init__(self, assembly, max_solves=30, shift=1e-10, max_shift=1e-4, max_step=0.3,
+                 patience=6):
         self.assembly = assembly
         self.max_solves = int(max_solves)
         self.shift = float(shift)
+        self.max_shift = float(max_shift)
         self.max_step = float(max_step)
+        self.patience = int(patience)
 
     def run(self, positions, evaluation, box_length, ftol):
         """Polish from ``positions`` (whose float64 ``evaluation`` is given).
@@ -91,34 +104,68 @@ class NewtonPolish:
         asm = self.assembly
         x, ev = positions, evaluation
         solves = evaluations = 0
+        mu = self.shift
+        checkpoint, since = ev.fnorm, 0
+        h = None
         while ev.fnorm >= ftol:
             if solves == self.max_solves:
                 return PolishOutcome(x, ev, BUDGET, solves, evaluations)
-            h = hessian(asm.topology, asm.constants, x, box_length)
+            if since == self.patience:
+                return PolishOutcome(x, ev, STALLED, solves, evaluations)
+            if h is None:
+                h = hessian(asm.topology, asm.constants, x, box_length)
+                scale = h.diagonal().max()
+            factor = SymmetricFactor(h, mu * scale)
+            solves += 1
+            since += 1
+            if factor.negative != 0 or factor.singular:
+                mu *= 10.0
+                if mu > self.max_shift:
+                    return PolishOutcome(x, ev, INDEFINITE, solves, evaluations)
+                continue
             g = -ev.forces[:, :2]
             g = (g - g.mean(axis=0)).ravel()
-            factor = SymmetricFactor(h, self.shift * h.diagonal().max())
-            solves += 1
             p = -factor.solve(g)
-            if not g @ p < 0:
-                return PolishOutcome(x, ev, INDEFINITE, solves, evaluations)
-            p = p.reshape(-1, 2)
-            t = min(1.0, self.max_step / np.sqrt(np.max(np.sum(p * p, axis=1))))
-            noise = 1e-13 * (abs(ev.energy) + asm.n_monomers)
-            for _ in range(20):
-                y = x.copy()
-                y[:, :2] += t * p
-                y = wrap(y, box_length)
-                try:
-                    trial = asm.evaluate(y, box_length)
-                except BondBrokenError:
-                    trial = None
-                evaluations += 1
-                if (trial is not None and trial.fnorm**2 <= (1 - 1e-4 * t) * ev.fnorm**2
-                        and trial.energy <= ev.energy + noise):
-                    break
-                t *= 0.5
-            else:
-                return PolishOutcome(x, ev, STALLED, solves, evaluations)
-            x, ev = y, trial
+            trial, t, tried = self._line_search(x, ev, p.reshape(-1, 2), g @ p, box_length)
+            evaluations += tried
+            if trial is None:
+                mu *= 10.0
+                if mu > self.max_shift:
+                    return PolishOutcome(x, ev, STALLED, solves, evaluations)
+                continue
+            x, ev = trial
+            h = None
+            if t == 1.0:
+                mu = max(self.shift, 0.1 * mu)
+            if ev.fnorm < 0.5 * checkpoint:
+                checkpoint, since = ev.fnorm, 0
         return PolishOutcome(x, ev, CONVERGED, solves, evaluations)
+
+    def _line_search(self, x, ev, p, slope, box_length):
+        """Backtrack along p from x: Armijo on the energy where its predicted change
+        (``slope`` = g . p < 0) stands well above rounding, else on |F|^2.
+
+        Returns ``((positions, evaluation) or None, t, evaluations)``.
+        """
+        asm = self.assembly
+        t = min(1.0, self.max_step / np.sqrt(np.max(np.sum(p * p, axis=1))))
+        noise = 1e-13 * (abs(ev.energy) + asm.n_monomers)
+        on_energy = -slope > 100.0 * noise
+        for tried in range(1, 21):
+            y = x.copy()
+            y[:, :2] += t * p
+            y = wrap(y, box_length)
+            try:
+                trial = asm.evaluate(y, box_length)
+            except BondBrokenError:
+                trial = None
+            if trial is not None:
+                if on_energy:
+                    ok = trial.energy <= ev.energy + 1e-4 * t * slope
+                else:
+                    ok = (trial.fnorm**2 <= (1 - 1e-4 * t) * ev.fnorm**2
+                          and trial.energy <= ev.energy + noise)
+                if ok:
+                    return (y, trial), t, tried
+            t *= 0.5
+        return None, t, tried
