@@ -8,7 +8,7 @@ one assembly serves any number of configurations.
 
 import numpy as np
 
-from openmm_rings import platform, reference
+from openmm_rings import hessian, platform, reference
 from openmm_rings.errors import ParameterError
 from openmm_rings.geometry import circumradius, place_disks, regular_polygon, wrap
 from openmm_rings.model import ModelConstants
@@ -187,6 +187,24 @@ class Assembly:
         positions = self.positions if positions is None else positions
         length = self.box_length if box_length is None else box_length
         return reference.evaluate(self.topology, self.constants, positions, length)
+
+    def hessian(self, positions=None, box_length=None):
+        """The exact Hessian of the energy over the x, y coordinates (float64, sparse).
+
+        Parameters
+        ----------
+        positions : ndarray, shape (N, 3), optional
+            The stored state's by default.
+        box_length : float, optional
+
+        Returns
+        -------
+        scipy.sparse.csr_matrix, shape (2N, 2N)
+            Ordered (x_0, y_0, x_1, ...), reduced units (:mod:`openmm_rings.hessian`).
+        """
+        positions = self.positions if positions is None else positions
+        length = self.box_length if box_length is None else box_length
+        return hessian.hessian(self.topology, self.constants, positions, length)
 
     def evaluate_openmm(self, positions=None, box_length=None, platform_name="Reference"):
         """Energies and forces computed by an OpenMM platform (for cross-checks).
