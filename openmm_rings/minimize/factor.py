@@ -1,27 +1,40 @@
 """Sparse symmetric factorization with its inertia: solves and eigenvalue counts.
 
-SuperLU (``scipy.sparse.linalg.splu``) in symmetric mode with diagonal pivots and no
-equilibration factors P A P^T = L U with U = D L^T, so the signs of U's diagonal are the
-inertia of A (Sylvester): the number of negative pivots of H + s I is the number of
-eigenvalues of H below -s. One factorization thus certifies a minimum (no eigenvalue
-below -tol) whatever the zero modes, and serves the Newton solves.
+A factorization P A P^T = L D L^T without pivoting gives the inertia of A (Sylvester):
+the number of negative entries of D is the number of negative eigenvalues, so the
+negative pivots of H + s I count the eigenvalues of H below -s. One factorization thus
+certifies a minimum (no eigenvalue below -tol) whatever the zero modes, and the same kind
+serves the Newton solves.
 
-Ordering (benchmarks/RESULTS.md, measured on 2 cores): ``MMD_AT_PLUS_A`` has the least
-fill (N = 2048: 1.2e5 non-zeros against COLAMD's 2.4e5, 14 against 30 ms) but its
-ordering time explodes with size (504 s at 2e5 degrees of freedom), where ``COLAMD``
-takes 2.25 s; the switch is at :data:`MMD_LIMIT` degrees of freedom.
+Backends, by measurement (benchmarks/RESULTS.md; 2 cores, the jammed M0 packing tiled
+2 x 2 and 7 x 7, H + 1e-8 s I):
+
+| dof | QDLDL (AMD) factor / solve | SuperLU (COLAMD, symmetric mode) | CHOLMOD supernodal |
+|---|---|---|---|
+| 16,384 | 0.11 s / 0.9 ms, fill 2.6e5 | 0.25 s / 27 ms, fill 1.2e6 | 0.08 s / 5.5 ms |
+| 200,704 | 4.6 s / 0.10 s, fill 4.2e6 | 6.9 s / 0.19 s, fill 2.0e7 | 2.3 s / 0.12 s |
+
+QDLDL (the ``qdldl`` wheel, from the OSQP project) is the default: LDL^T with an AMD
+ordering, so it reports the inertia directly, with the least fill and the fastest solves
+(the Lanczos iteration of :mod:`.certify` is mostly solves). CHOLMOD is faster to factor
+at 2e5 but its supernodal Cholesky gives no inertia and scikit-sparse 0.5 does not build
+against Debian 12's SuiteSparse; SuperLU (``scipy.sparse.linalg.splu`` with diagonal
+pivots in symmetric mode, where U = D L^T) is the fallback when ``qdldl`` is missing.
+SuperLU's ``MMD_AT_PLUS_A`` ordering took 504 s at 2e5 dof: never used.
 """
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-MMD_LIMIT = 20000
-"""Largest matrix (degrees of freedom) ordered by minimum degree on A^T + A."""
+try:
+    import qdldl
+except ImportError:  # pragma: no cover - the fallback is tested by forcing it
+    qdldl = None
 
 
 class SymmetricFactor:
-    """Factorization of a symmetric sparse matrix shifted by ``shift`` I.
+    """LDL^T of a symmetric sparse matrix shifted by ``shift`` I, with its inertia.
 
     Parameters
     ----------
@@ -29,26 +42,42 @@ class SymmetricFactor:
         Symmetric.
     shift : float
         Added to the diagonal.
+    backend : {"qdldl", "superlu"}, optional
+        QDLDL where installed, else SuperLU (also where QDLDL fails: a zero pivot).
 
     Attributes
     ----------
     negative : int or None
-        Eigenvalues of ``matrix + shift I`` below 0 (negative pivots); None when
-        SuperLU pivoted off the diagonal and the count is not the inertia.
+        Eigenvalues of ``matrix + shift I`` below 0 (negative pivots); None when the
+        factorization pivoted off the diagonal and the count is not the inertia.
+    singular : bool
+        A pivot is exactly zero (or the factorization failed).
     """
 
-    def __init__(self, matrix, shift=0.0):
+    def __init__(self, matrix, shift=0.0, backend=None):
         n = matrix.shape[0]
         shifted = (matrix + shift * sp.eye(n, format="csc")).tocsc()
-        ordering = "MMD_AT_PLUS_A" if n <= MMD_LIMIT else "COLAMD"
-        self._lu = splu(shifted, permc_spec=ordering, diag_pivot_thresh=0.0,
-                        options={"SymmetricMode": True, "Equil": False})
         self.shift = float(shift)
-        symmetric = np.array_equal(self._lu.perm_r, self._lu.perm_c)
-        pivots = self._lu.U.diagonal()
-        self.negative = int(np.sum(pivots < 0)) if symmetric else None
-        self.singular = bool(np.any(pivots == 0))
+        self.backend = backend or ("qdldl" if qdldl is not None else "superlu")
+        if self.backend == "qdldl":
+            try:
+                self._solver = qdldl.Solver(shifted)
+            except (ValueError, RuntimeError):  # a zero pivot, or no stored diagonal entry
+                self.backend = "superlu"
+        if self.backend == "qdldl":
+            pivots = self._solver.factors()[1]
+            self.negative = int(np.sum(pivots < 0))
+            self.singular = bool(np.any(pivots == 0) or not np.all(np.isfinite(pivots)))
+        elif self.backend == "superlu":
+            self._solver = splu(shifted, permc_spec="COLAMD", diag_pivot_thresh=0.0,
+                                options={"SymmetricMode": True, "Equil": False})
+            symmetric = np.array_equal(self._solver.perm_r, self._solver.perm_c)
+            pivots = self._solver.U.diagonal()
+            self.negative = int(np.sum(pivots < 0)) if symmetric else None
+            self.singular = bool(np.any(pivots == 0))
+        else:
+            raise ValueError(f"backend must be 'qdldl' or 'superlu', got {backend!r}")
 
     def solve(self, b):
-        """x with (matrix + shift I) x = b; b shape (n,) or (n, k)."""
-        return self._lu.solve(b)
+        """x with (matrix + shift I) x = b; b of shape (n,)."""
+        return self._solver.solve(np.ascontiguousarray(b, dtype=float))

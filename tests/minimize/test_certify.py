@@ -79,3 +79,19 @@ def test_inertia_counts_eigenvalues_below_the_shift(jammed_minimum):
     spectrum = np.linalg.eigvalsh(matrix.toarray())
     for s in (0.5 * (spectrum[5] + spectrum[6]), 0.5 * (spectrum[40] + spectrum[41])):
         assert SymmetricFactor(matrix, -s).negative == np.sum(spectrum < s)
+
+
+@pytest.mark.parametrize("backend", ["qdldl", "superlu"])
+def test_both_backends_solve_and_count(jammed_minimum, backend):
+    """Each factorization backend solves (H + s I) x = b to 1e-10 relative and counts the
+    dense eigenvalues below -s, for s = -(midpoint of eigenvalues 10 and 11)."""
+    assembly, positions, length = jammed_minimum
+    matrix = hessian(assembly.topology, assembly.constants, positions, length)
+    spectrum = np.linalg.eigvalsh(matrix.toarray())
+    s = -0.5 * (spectrum[10] + spectrum[11])
+    factor = SymmetricFactor(matrix, s, backend=backend)
+    assert factor.backend == backend and factor.negative == 11
+    b = np.random.default_rng(1).standard_normal(matrix.shape[0])
+    x = factor.solve(b)
+    residual = matrix @ x + s * x - b
+    assert np.linalg.norm(residual) <= 1e-10 * np.linalg.norm(b) * abs(matrix).max()
