@@ -3,8 +3,9 @@
 Degrees of freedom are ordered (x_0, y_0, x_1, y_1, ...); z is not one (it stays 0).
 Each term contributes the blocks its module in :mod:`openmm_rings.potential` provides:
 a central pair (WCA, FENE) the 2 x 2 block h at (i, i) and (j, j) and -h at (i, j) and
-(j, i); an angle its 6 x 6 block over (a, b, c). Blocks are summed as COO triplets into
-a CSR matrix (duplicates added), so the matrix is symmetric to rounding.
+(j, i); an angle its 6 x 6 block over (a, b, c), as nine 2 x 2 blocks. The 2 x 2 blocks
+are summed per monomer pair into a block-sparse matrix and returned as CSR, symmetric to
+rounding.
 
 The exact zero modes (SPEC section 3) are the rigid motions of every cluster of rings in
 contact only with each other (a ring without a contact is such a cluster; a single
@@ -18,8 +19,6 @@ from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from openmm_rings import reference
 from openmm_rings.geometry import minimum_image, wrap
-
-_PAIR_SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
 
 
 def hessian(topology, constants, positions, box_length):
@@ -44,24 +43,37 @@ def hessian(topology, constants, positions, box_length):
         If any bond is at or beyond R_F.
     """
     pair, bond, angle = reference.terms(topology, constants, positions, box_length)
-    rows, cols, values = [], [], []
+    rows, cols, blocks = [], [], []
     for term in (pair, bond):
-        h = term.hessian_blocks()[:, None, :, None, :] * _PAIR_SIGNS[None, :, None, :, None]
-        _add_blocks(term.pairs, h.reshape(len(h), 4, 4), rows, cols, values)
-    _add_blocks(angle.angles, angle.hessian_blocks(), rows, cols, values)
-    n = 2 * topology.n_monomers
-    matrix = sp.coo_matrix((np.concatenate(values), (np.concatenate(rows),
-                                                     np.concatenate(cols))), shape=(n, n))
+        h = term.hessian_blocks()
+        i, j = term.pairs[:, 0], term.pairs[:, 1]
+        rows += [i, j, i, j]
+        cols += [i, j, j, i]
+        blocks += [h, h, -h, -h]
+    for (a, b), block in angle.hessian_pairs().items():
+        rows.append(angle.angles[:, a])
+        cols.append(angle.angles[:, b])
+        blocks.append(block)
+    return _summed_blocks(np.concatenate(rows), np.concatenate(cols),
+                          np.concatenate(blocks), topology.n_monomers)
+
+
+def _summed_blocks(rows, cols, blocks, n):
+    """CSR matrix (2n, 2n) of 2 x 2 ``blocks`` at monomer (row, col), duplicates added.
+
+    Summed per monomer pair (one sort of M keys, four bincounts) rather than per scalar
+    entry: four times fewer indices than a scalar COO matrix.
+    """
+    keys = rows.astype(np.int64) * n + cols
+    unique, inverse = np.unique(keys, return_inverse=True)
+    data = np.empty((len(unique), 2, 2))
+    for a in range(2):
+        for b in range(2):
+            data[:, a, b] = np.bincount(inverse, blocks[:, a, b], len(unique))
+    block_rows = unique // n
+    indptr = np.searchsorted(block_rows, np.arange(n + 1))
+    matrix = sp.bsr_matrix((data, unique % n, indptr), shape=(2 * n, 2 * n))
     return matrix.tocsr()
-
-
-def _add_blocks(particles, blocks, rows, cols, values):
-    """COO triplets of dense blocks over the x, y of ``particles``, shape (M, k)."""
-    dof = (2 * particles[:, :, None] + np.arange(2)[None, None, :]).reshape(len(particles), -1)
-    size = dof.shape[1]
-    rows.append(np.repeat(dof, size, axis=1).ravel())
-    cols.append(np.tile(dof, (1, size)).ravel())
-    values.append(blocks.reshape(len(particles), size * size).ravel())
 
 
 def ring_clusters(topology, constants, positions, box_length):

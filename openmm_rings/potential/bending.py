@@ -24,10 +24,6 @@ def _col(x):
     return x[:, None, None]
 
 
-_T = np.array([[1.0, -1.0, 0.0], [0.0, -1.0, 1.0]])
-"""(u, v) from (r_a, r_b, r_c), per axis."""
-
-
 def segment_term(j):
     """The bending term of a fused segment's monomer j (bond vectors u{j-1}, u{j}).
 
@@ -83,8 +79,18 @@ class AngleTerms:
         f_a, f_c = self.forces()
         return np.sum(self.u * f_a, axis=1) + np.sum(self.v * f_c, axis=1)
 
-    def hessian_blocks(self):
-        """6 x 6 blocks over (x_a, y_a, x_b, y_b, x_c, y_c), shape (M, 6, 6)."""
+    def hessian_pairs(self):
+        """The 2 x 2 blocks of the Hessian over (r_a, r_b, r_c), by monomer pair.
+
+        With H_uu, H_uv, H_vv the blocks of K d^2c over (u, v), T^T H T gives
+        (a, a) = H_uu, (c, c) = H_vv, (a, c) = H_uv, (a, b) = -(H_uu + H_uv),
+        (c, b) = -(H_vu + H_vv), (b, b) = H_uu + H_uv + H_vu + H_vv, and the transposes.
+
+        Returns
+        -------
+        dict of (int, int) to ndarray, shape (M, 2, 2)
+            Keys (p, q) with p, q in 0, 1, 2 for a, b, c: all nine.
+        """
         uu, vv, a, c = self._norms
         u, v = self.u, self.v
         eye = np.eye(2)[None]
@@ -92,14 +98,21 @@ class AngleTerms:
         vvT = v[:, :, None] * v[:, None, :]
         uvT = u[:, :, None] * v[:, None, :]
         sym = uvT + np.swapaxes(uvT, 1, 2)
-        h_uu = -_col(a / uu) * sym + _col(3 * c / uu**2) * uuT - _col(c / uu) * eye
-        h_vv = -_col(a / vv) * sym + _col(3 * c / vv**2) * vvT - _col(c / vv) * eye
-        h_uv = _col(a) * (eye - uuT / _col(uu) - vvT / _col(vv)) + _col(c / (uu * vv)) * uvT
-        h = np.zeros((len(u), 2, 2, 2, 2))  # [m, (u|v), axis, (u|v), axis]
-        h[:, 0, :, 0, :] = h_uu
-        h[:, 1, :, 1, :] = h_vv
-        h[:, 0, :, 1, :] = h_uv
-        h[:, 1, :, 0, :] = np.swapaxes(h_uv, 1, 2)
-        # (u|v) -> (a|b|c): T^T h T on the first index of each axis pair
-        full = np.einsum("pi,mpxqy,qj->mixjy", _T, h, _T) * _col(self.K)[..., None, None]
-        return full.reshape(len(u), 6, 6)
+        k = _col(self.K)
+        h_uu = k * (-_col(a / uu) * sym + _col(3 * c / uu**2) * uuT - _col(c / uu) * eye)
+        h_vv = k * (-_col(a / vv) * sym + _col(3 * c / vv**2) * vvT - _col(c / vv) * eye)
+        h_uv = k * (_col(a) * (eye - uuT / _col(uu) - vvT / _col(vv)) + _col(c / (uu * vv)) * uvT)
+        h_vu = np.swapaxes(h_uv, 1, 2)
+        ab, cb = -(h_uu + h_uv), -(h_vu + h_vv)
+        blocks = {(0, 0): h_uu, (2, 2): h_vv, (0, 2): h_uv, (2, 0): h_vu,
+                  (0, 1): ab, (1, 0): np.swapaxes(ab, 1, 2),
+                  (2, 1): cb, (1, 2): np.swapaxes(cb, 1, 2),
+                  (1, 1): h_uu + h_uv + h_vu + h_vv}
+        return blocks
+
+    def hessian_blocks(self):
+        """6 x 6 blocks over (x_a, y_a, x_b, y_b, x_c, y_c), shape (M, 6, 6)."""
+        full = np.zeros((len(self.u), 3, 2, 3, 2))
+        for (p, q), block in self.hessian_pairs().items():
+            full[:, p, :, q, :] = block
+        return full.reshape(len(self.u), 6, 6)
