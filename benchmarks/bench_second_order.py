@@ -14,8 +14,9 @@ to |F|_2 < ftol:
 Every result is re-measured with the numpy float64 evaluator and checked to be a true
 minimum by an independent route: the dense spectrum of the exact Hessian off its zero
 modes (``numpy.linalg.eigvalsh``; none of the factorization, inertia count or Lanczos
-code the engine uses), unless ``--no-dense-check``. Results that agree on the energy to
-1e-10 relative are the same minimum. Wall times: the minimization call only (LAMMPS:
+code the engine uses), unless ``--no-dense-check``: for the default engine's result, and
+for any other engine's that differs from it in energy by more than 1e-10 relative
+(results that agree to 1e-10 are the same minimum). Wall times: the minimization call only (LAMMPS:
 its ``minimize`` command); the toolkit's per-stage split (device, polish, certify)
 is printed beside it.
 
@@ -124,7 +125,8 @@ def main(argv=None):
             row = {"step": k, "rho": assembly.n_monomers / new**2, "engine": name,
                    "fnorm": ev.fnorm, "P": ev.pressure, "E": ev.energy,
                    "dE_rel": (ev.energy - base) / abs(base), **res}
-            if not args.no_dense_check and ev.fnorm < 1e-7:
+            same = name != "default" and abs(row["dE_rel"]) < 1e-10
+            if not args.no_dense_check and ev.fnorm < 1e-7 and not same:
                 row["dense_lowest"], row["tolerance"] = dense_lowest(assembly, x, new)
                 row["minimum"] = row["dense_lowest"] >= -row["tolerance"]
             rows.append(row)

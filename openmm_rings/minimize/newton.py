@@ -4,7 +4,10 @@ From a state the device phase brought below the switch norm, each step solves
 (H + mu s I) p = -g (s the stiffest scale, max diag H) with one sparse factorization
 (:mod:`.factor`). The damping mu (Levenberg-Marquardt) starts at ``shift`` and is raised
 tenfold until the factorization has no negative pivot, so that H + mu s I is positive
-definite and p a descent direction; it falls back tenfold after every full step. g has
+definite and p a descent direction; it falls back tenfold after every full step and
+rises tenfold after every step the line search had to cut (a trust-region rule: nearly
+free rings and contacts at the cutoff, where H jumps, make the quadratic model wrong far
+out, and a larger damping bounds the step along the softest directions by |g| / mu s). g has
 its mean removed per axis (the total force is zero analytically; its rounding would
 otherwise drive the translation zero modes through 1 / mu). The step is capped at
 ``max_step`` per monomer and backtracked (halving): on the energy (Armijo) while the
@@ -42,7 +45,8 @@ class PolishOutcome:
     positions : ndarray, shape (N, 3)
     evaluation : openmm_rings.reference.Evaluation
     reason : str
-        :data:`CONVERGED`, :data:`STALLED`, :data:`INDEFINITE` or :data:`BUDGET`.
+        :data:`CONVERGED`, :data:`STALLED`, :data:`INDEFINITE` or :data:`BUDGET`; when not
+        converged, ``positions`` is the state of lowest |F| the stage saw.
     solves : int
         Factorizations (one per Newton step).
     evaluations : int
@@ -107,11 +111,17 @@ class NewtonPolish:
         mu = self.shift
         checkpoint, since = ev.fnorm, 0
         h = None
+        best = (x, ev)
+
+        def stop(reason):
+            """Hand back the state of lowest |F| seen (the device phase goes on from it)."""
+            return PolishOutcome(*best, reason, solves, evaluations)
+
         while ev.fnorm >= ftol:
             if solves == self.max_solves:
-                return PolishOutcome(x, ev, BUDGET, solves, evaluations)
+                return stop(BUDGET)
             if since == self.patience:
-                return PolishOutcome(x, ev, STALLED, solves, evaluations)
+                return stop(STALLED)
             if h is None:
                 h = hessian(asm.topology, asm.constants, x, box_length)
                 scale = h.diagonal().max()
@@ -121,7 +131,7 @@ class NewtonPolish:
             if factor.negative != 0 or factor.singular:
                 mu *= 10.0
                 if mu > self.max_shift:
-                    return PolishOutcome(x, ev, INDEFINITE, solves, evaluations)
+                    return stop(INDEFINITE)
                 continue
             g = -ev.forces[:, :2]
             g = (g - g.mean(axis=0)).ravel()
@@ -131,12 +141,16 @@ class NewtonPolish:
             if trial is None:
                 mu *= 10.0
                 if mu > self.max_shift:
-                    return PolishOutcome(x, ev, STALLED, solves, evaluations)
+                    return stop(STALLED)
                 continue
             x, ev = trial
             h = None
+            if ev.fnorm < best[1].fnorm:
+                best = (x, ev)
             if t == 1.0:
                 mu = max(self.shift, 0.1 * mu)
+            elif mu * 10.0 <= self.max_shift:
+                mu *= 10.0  # a cut step: the quadratic model is not trusted this far
             if ev.fnorm < 0.5 * checkpoint:
                 checkpoint, since = ev.fnorm, 0
         return PolishOutcome(x, ev, CONVERGED, solves, evaluations)

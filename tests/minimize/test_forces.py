@@ -26,9 +26,9 @@ def test_forces_match_numpy(overlapping, platform_name, segment):
     rounding at energy scale 1024 is ~1e-12 absolute) and 1e-12 relative on energy.
     """
     assembly, positions, length = overlapping
-    minimizer = DevicePhase(assembly, platform=platform_name, segment=segment)
+    device_phase = DevicePhase(assembly, platform=platform_name, segment=segment)
     loaded = contiguous_rings(positions, assembly.topology, length)
-    device = _device_forces(minimizer, loaded, length)
+    device = _device_forces(device_phase, loaded, length)
     ref = assembly.evaluate(positions, length)
     scale = np.abs(ref.forces).max()
     np.testing.assert_allclose(device.forces[:, :2], ref.forces[:, :2], rtol=0, atol=1e-12 * scale)
@@ -41,9 +41,9 @@ def test_pair_list_excludes_bonded_pairs(overlapping):
     assembly, positions, length = overlapping
     bonded = {tuple(sorted(b)) for b in assembly.topology.bonds.tolist()}
     for segment, expected in ((4, 0), (0, len(bonded))):
-        minimizer = DevicePhase(assembly, platform="Reference", segment=segment)
-        minimizer.pairs.build(positions, length)
-        force = minimizer.system.getForce(minimizer.system.getNumForces() - 1)
+        device = DevicePhase(assembly, platform="Reference", segment=segment)
+        device.pairs.build(positions, length)
+        force = device.system.getForce(device.system.getNumForces() - 1)
         pairs = {tuple(sorted(force.getBondParameters(k)[:2])) for k in range(force.getNumBonds())}
         assert len(pairs & bonded) == expected
 
