@@ -136,22 +136,17 @@ def _sweep(args):
 
 
 def _status(args):
-    import json
-
-    from openmm_rings.io import load_checkpoint, read_observables
-    from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE, PROTOCOL_FILE, STATUS_FILE
-    from openmm_rings.sweep.summary import run_status
+    from openmm_rings.io.layout import OBSERVABLES_FILE, PROTOCOL_FILE
+    from openmm_rings.io.rundir import RunRecord
 
     bad = 0
     for directory in map(Path, args.runs):
-        if not (directory / OBSERVABLES_FILE).is_file():
+        record = RunRecord(directory)
+        if not record.has_observables:
             print(f"{directory}: not a run directory (no {OBSERVABLES_FILE})", file=sys.stderr)
             bad += 1
             continue
-        state = run_status(directory)
-        stored = directory / STATUS_FILE
-        status = json.loads(stored.read_text()) if stored.exists() else {}
-        rows = read_observables(directory / OBSERVABLES_FILE)
+        state, status, rows = record.state, record.status, record.observables
         line = f"{directory}: {state}"
         if len(rows["step"]):
             line += (
@@ -159,8 +154,8 @@ def _status(args):
                 f"cycle {rows['cycle'][-1]}, rho {rows['rho'][-1]:.5f}, P {rows['P'][-1]:.3e}, "
                 f"{int((~rows['converged']).sum())} not converged"
             )
-        if state != "done" and (directory / CHECKPOINT_FILE).exists():
-            meta = load_checkpoint(directory / CHECKPOINT_FILE)[1]
+        meta = record.checkpoint_record[1]
+        if state != "done" and meta:
             line += f", checkpoint at step {meta['cursor']['step']}"
         if "updated" in status:
             line += f", updated {status['updated']}"
@@ -173,6 +168,17 @@ def _status(args):
             )
         print(line)
     return 2 if bad else 0
+
+
+def _analyze(args):
+    from openmm_rings.results.commands import analyze_run
+    from openmm_rings.sweep.aggregate import aggregate, is_sweep_directory
+
+    if is_sweep_directory(args.run_dir):
+        path, rows = aggregate(args.run_dir)
+        print(f"{path}: {len(rows)} groups of runs (means and spread over seeds)")
+        return 0
+    return analyze_run(args)
 
 
 def _interrupt(signum, frame):
@@ -264,7 +270,8 @@ def build_parser():
 
     from openmm_rings.results.commands import add_analyze_parser, add_render_parser
 
-    add_analyze_parser(commands)
+    # A sweep directory is aggregated here, so that results need not know sweeps.
+    add_analyze_parser(commands).set_defaults(handler=_analyze)
     add_render_parser(commands)
     return parser
 

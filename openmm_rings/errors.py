@@ -11,10 +11,16 @@ class ParameterError(ValueError):
         ``"step.alpha"``).
     message : str
         What is wrong and what is allowed.
+
+    Attributes
+    ----------
+    field, message : str
+        As given; ``str(err)`` is ``"field: message"``.
     """
 
     def __init__(self, field, message):
         self.field = field
+        self.message = message
         super().__init__(f"{field}: {message}")
 
 

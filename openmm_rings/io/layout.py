@@ -1,4 +1,5 @@
-"""The file names of a run directory, shared by the runner that writes it and the readers."""
+"""The file names of a run directory (and of a sweep directory), shared by the writers and
+the readers."""
 
 PROTOCOL_FILE = "protocol.yaml"
 TOPOLOGY_FILE = "topology.psf"
@@ -8,3 +9,8 @@ CHECKPOINT_FILE = "checkpoint.npz"
 STATUS_FILE = "status.json"
 FORK_FILE = "forked_from.json"
 LOCK_FILE = ".lock"
+
+SWEEP_FILE = "sweep.yaml"
+"""A sweep directory's copy of its sweep file (beside one run directory per run)."""
+SUMMARY_FILE = "summary.csv"
+"""A sweep directory's table of runs (:func:`openmm_rings.sweep.summary.write_summary`)."""

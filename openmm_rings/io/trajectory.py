@@ -284,39 +284,6 @@ def truncate_frames(path, n_frames):
         _copy_frames(source, target, n_frames)
 
 
-def read_frames(path, frames=slice(None)):
-    """Read frames of a trajectory in reduced units.
-
-    Parameters
-    ----------
-    path : path-like
-    frames : slice
-        Which frames (all by default).
-
-    Returns
-    -------
-    dict of str to ndarray
-        ``coordinates`` (n_frames, N, 3) float64, reduced (the float32 file values /
-        10); ``time`` (n_frames,) float64; ``box_length`` (n_frames,) float64; and
-        each extra variable (n_frames,) in its file dtype; ``positions`` (n_frames, N, 3)
-        float64 when the file holds exact coordinates.
-    """
-    with netCDF4.Dataset(path) as dataset:
-        dataset.set_auto_mask(False)
-        variables = dataset.variables
-        coordinates = variables["coordinates"][frames].astype(np.float64)
-        result = {
-            "coordinates": coordinates / ANGSTROM_PER_REDUCED_LENGTH,
-            "time": variables["time"][frames].astype(np.float64),
-            BOX_LENGTH: variables[BOX_LENGTH][frames],
-        }
-        if PRECISE in variables:
-            result[PRECISE] = variables[PRECISE][frames]
-        for name in _extra_names(dataset):
-            result[name] = variables[name][frames]
-    return result
-
-
 def _define(dataset, n_atoms, extra, box_height, title, application, precise):
     """Attributes, dimensions and variables of a new file (AMBER order)."""
     dataset.setncatts(

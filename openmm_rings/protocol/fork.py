@@ -29,17 +29,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from openmm_rings import io
 from openmm_rings.errors import ParameterError
-from openmm_rings.io.layout import (
-    CHECKPOINT_FILE,
-    FORK_FILE,
-    OBSERVABLES_FILE,
-    PROTOCOL_FILE,
-    TRAJECTORY_FILE,
-)
+from openmm_rings.io.layout import CHECKPOINT_FILE, FORK_FILE, PROTOCOL_FILE
+from openmm_rings.io.rundir import RunRecord
 from openmm_rings.protocol.runner import (
     Run,
     adopt_seed,
@@ -91,25 +85,17 @@ def shared_prefix(run, rows, frame_steps):
         ``step -> (cycle, leg, direction)`` under the new schedule, for every step of
         the shared prefix.
     """
-    schedule = run.schedule
     checkpoint_every = run.protocol["output"]["checkpoint_every"]
     frame_of = {int(s): f for f, s in enumerate(frame_steps)}
-    cursor = schedule.start()
+    cursor = run.schedule.start()
     labels = {0: (0, 0, 0)}
     points = [ForkPoint(0, cursor.as_dict(), frame_of[0])] if 0 in frame_of else []
-    for k in range(1, len(rows["step"])):
-        if cursor.done:
+    for step in run.schedule.steps(cursor, checkpoint_every):
+        k = step.number
+        if k >= len(rows["step"]) or step.box_length != rows["L"][k]:
             break
-        schedule.begin_step(cursor)
-        new_length, ends_leg = schedule.next_length(cursor)
-        if new_length != rows["L"][k]:
-            break
-        labels[k] = (cursor.cycle, cursor.legs_done, schedule.direction(cursor))
-        schedule.record_step(cursor, new_length, float(rows["P"][k]))
-        if ends_leg:
-            schedule.finish_leg(cursor)
-        restarts = ends_leg or k % checkpoint_every == 0 or cursor.done
-        if restarts and k in frame_of:
+        labels[k] = (step.cycle, step.leg, step.direction)
+        if step.record(float(rows["P"][k])) and k in frame_of:
             points.append(ForkPoint(k, cursor.as_dict(), frame_of[k]))
     return points, labels
 
@@ -159,9 +145,10 @@ def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None)
         As :func:`fork`, except for the ``--out`` check.
     """
     source = Path(source)
+    record = RunRecord(source)
     if not (source / CHECKPOINT_FILE).exists() or not (source / PROTOCOL_FILE).exists():
         raise ParameterError("--from", f"{source} holds no run (no protocol.yaml or checkpoint)")
-    stored = yaml.safe_load((source / PROTOCOL_FILE).read_text())
+    stored = record.protocol
     protocol = load_protocol(protocol_path)
     adopt_seed(protocol, protocol_path, stored)
     for section in SHARED_SECTIONS:
@@ -172,11 +159,11 @@ def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None)
                 f"({_difference(protocol[section], stored[section])}); a fork shares "
                 f"{', '.join(SHARED_SECTIONS)} with its source",
             )
-    _, meta = io.load_checkpoint(source / CHECKPOINT_FILE)
+    meta = record.checkpoint_record[1]
     if meta["protocol_sha256"] != protocol_hash(stored):
         raise ParameterError("--from", f"{source}: checkpoint and protocol.yaml disagree")
-    rows = io.read_observables(source / OBSERVABLES_FILE, meta["rows"])
-    frames = io.read_frames(source / TRAJECTORY_FILE, slice(0, meta["frames"]))
+    rows = record.observables
+    frames = record.read_frames()
     if "positions" not in frames:
         raise ParameterError("--from", f"{source} kept no exact frames (output.precise_frames)")
     run = Run(protocol, directory, platform)

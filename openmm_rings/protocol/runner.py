@@ -30,7 +30,6 @@ from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
-    FORK_FILE,
     LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
@@ -38,6 +37,7 @@ from openmm_rings.io.layout import (
     TOPOLOGY_FILE,
     TRAJECTORY_FILE,
 )
+from openmm_rings.io.rundir import is_done, read_fork_origin, read_protocol
 from openmm_rings.minimize import Minimizer
 from openmm_rings.population import RingPopulation
 from openmm_rings.protocol.minimizer_options import validate_options
@@ -97,7 +97,7 @@ def build_assembly(protocol):
         )
     except ParameterError as err:
         section = "system" if err.field in _SYSTEM_FIELDS else "initial"
-        raise ParameterError(f"{section}.{err.field}", str(err).split(": ", 1)[1]) from None
+        raise ParameterError(f"{section}.{err.field}", err.message) from None
 
 
 def protocol_hash(protocol):
@@ -190,7 +190,7 @@ class Run:
         if resume:
             if not stored_path.exists():
                 raise ParameterError("--resume", f"{directory} holds no run to resume")
-            stored = yaml.safe_load(stored_path.read_text())
+            stored = read_protocol(directory)
             adopt_seed(protocol, protocol_path, stored)
             if protocol != stored:
                 raise ParameterError(
@@ -207,14 +207,12 @@ class Run:
     @property
     def forked_from(self):
         """The origin of a forked run (``forked_from.json``: source, step), else None."""
-        path = self.directory / FORK_FILE
-        return json.loads(path.read_text()) if path.exists() else None
+        return read_fork_origin(self.directory)
 
     @property
     def complete(self):
         """Whether the run directory holds a finished run."""
-        status = self.directory / STATUS_FILE
-        return status.exists() and json.loads(status.read_text()).get("status") == "done"
+        return is_done(self.directory)
 
     def execute(self, progress=None, lock=True):
         """Run (or continue) the protocol to its end.
@@ -276,32 +274,27 @@ class Run:
         cursor = state["cursor"]
         ring_index = self.assembly.ring_index
         checkpoint_every = self.protocol["output"]["checkpoint_every"]
-        while not cursor.done:
-            self.schedule.begin_step(cursor)
-            new_length, ends_leg = self.schedule.next_length(cursor)
-            direction = self.schedule.direction(cursor)
-            leg = cursor.legs_done
+        for planned in self.schedule.steps(cursor, checkpoint_every):
             result = quasistatic_step(
                 minimizer,
                 state["positions"],
                 ring_index,
                 cursor.box_length,
-                new_length,
+                planned.box_length,
                 step["remap"],
                 step["ftol"],
             )
-            self.schedule.record_step(cursor, new_length, result.evaluation.pressure)
+            planned.record(result.evaluation.pressure)
             state["positions"] = result.positions
             state["unconverged"] += int(not result.converged)
-            row = self._row(cursor, leg, direction, result)
+            row = self._row(cursor, planned.leg, planned.direction, result)
             state["observables"].append(row)
-            if self._keeps_frame(cursor, ends_leg):
+            if self._keeps_frame(cursor, planned.ends_leg):
                 self._write_frame(state, row)
             progress.update(row)
-            if ends_leg:
+            if planned.ends_leg:
                 progress.leg_done(row)
-                self.schedule.finish_leg(cursor)
-            if ends_leg or cursor.step % checkpoint_every == 0 or cursor.done:
+            if planned.restarts:
                 self._checkpoint(state)
                 minimizer.restart()
 

@@ -8,6 +8,10 @@ Probe and frame densities are snapped to the nearest grid point.
 
 The :class:`Cursor` is the whole position in the schedule as plain data, so that a
 checkpoint can store it and a resumed run continue from it.
+
+:meth:`Schedule.steps` is the one loop over the steps of a schedule: the runner walks
+it to take the steps, and a fork walks it along the source's rows to find where the
+two schedules part, so both see the same lengths, leg ends, labels and restarts.
 """
 
 import math
@@ -125,6 +129,53 @@ class Cursor:
         return asdict(self)
 
 
+@dataclass
+class ScheduledStep:
+    """One step of a schedule, as :meth:`Schedule.steps` yields it.
+
+    Attributes
+    ----------
+    number : int
+        The step's number (``cursor.step`` once it is recorded).
+    box_length : float
+        The box side the step goes to.
+    ends_leg : bool
+        Whether the step lands on its leg's target.
+    direction : int
+        +1 compression, -1 decompression.
+    leg : int
+        Legs completed before this step (the ``leg`` column).
+    cycle : int
+        The cycle counter of the step (the ``cycle`` column).
+    restarts : bool
+        Set by :meth:`record`: the minimizer restarts after this step (a leg end, a
+        multiple of ``checkpoint_every``, or the end of the schedule), so a
+        checkpoint taken here carries no minimizer state.
+    """
+
+    number: int
+    box_length: float
+    ends_leg: bool
+    direction: int
+    leg: int
+    cycle: int
+    restarts: bool = False
+    recorded: bool = field(default=False, repr=False)
+    _advance: object = field(default=None, repr=False, compare=False)
+
+    def record(self, pressure):
+        """Advance the cursor past this step, with the pressure it ended at.
+
+        Returns
+        -------
+        bool
+            :attr:`restarts`.
+        """
+        self.restarts = self._advance(self, pressure)
+        self.recorded = True
+        return self.restarts
+
+
 class Schedule:
     """A resolved schedule walked over a density grid.
 
@@ -198,6 +249,49 @@ class Schedule:
         cursor.repetition = 0
         cursor.probes = {}
         cursor.done = cursor.item == len(self.items)
+
+    def steps(self, cursor, checkpoint_every):
+        """Yield the remaining steps of the schedule from ``cursor``.
+
+        The walker takes each :class:`ScheduledStep` and calls its
+        :meth:`~ScheduledStep.record` with the pressure reached before asking for the
+        next one; that moves ``cursor`` on (the step, the leg end, the limit-cycle
+        probes). A walker may stop early (a fork where the schedules part).
+
+        Parameters
+        ----------
+        cursor : Cursor
+            Changed in place.
+        checkpoint_every : int
+            ``output.checkpoint_every``: the minimizer restarts at its multiples.
+
+        Raises
+        ------
+        RuntimeError
+            When asked for a step before the previous one was recorded.
+        """
+
+        def advance(step, pressure):
+            self.record_step(cursor, step.box_length, pressure)
+            if step.ends_leg:
+                self.finish_leg(cursor)
+            return step.ends_leg or cursor.step % checkpoint_every == 0 or cursor.done
+
+        while not cursor.done:
+            self.begin_step(cursor)
+            box_length, ends_leg = self.next_length(cursor)
+            step = ScheduledStep(
+                cursor.step + 1,
+                box_length,
+                ends_leg,
+                self.direction(cursor),
+                cursor.legs_done,
+                cursor.cycle,
+                _advance=advance,
+            )
+            yield step
+            if not step.recorded:
+                raise RuntimeError(f"step {step.number} was not recorded before the next")
 
     def _limit_cycle_reached(self, cursor, item):
         rule = item["until"]

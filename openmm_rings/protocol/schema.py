@@ -113,6 +113,12 @@ _SECTIONS = {
 _TOP_LEVEL = ("name", "system", "initial", "step", "schedule", "output")
 
 
+def default(path):
+    """The default of a scalar protocol field, by its dotted path (``"step.alpha"``)."""
+    section, name = path.split(".")
+    return _SECTIONS[section][name].default
+
+
 def resolve(raw, minimizer_options=None):
     """Validate a protocol mapping and fill in every default.
 

@@ -12,15 +12,10 @@ from openmm_rings.errors import ParameterError
 from .options import COLORINGS, FRAME_SPEC_HELP, MAX_SERIES_FRAMES, check_grid
 
 
-def _analyze(args):
-    from openmm_rings.sweep.aggregate import aggregate, is_sweep_directory
-
+def analyze_run(args):
+    """The ``analyze`` handler for a run directory (``openmm-rings`` itself sends a sweep
+    directory to :func:`openmm_rings.sweep.aggregate.aggregate`)."""
     from .run_analysis import analyze
-
-    if is_sweep_directory(args.run_dir):
-        path, rows = aggregate(args.run_dir)
-        print(f"{path}: {len(rows)} groups of runs (means and spread over seeds)")
-        return 0
 
     written, notes = analyze(
         args.run_dir,
@@ -97,7 +92,7 @@ def add_analyze_parser(subparsers):
         f"frames than this (default {MAX_SERIES_FRAMES}; 0: no limit)",
     )
     parser.add_argument("--no-figures", action="store_true", help="write the tables only")
-    parser.set_defaults(handler=_analyze)
+    parser.set_defaults(handler=analyze_run)
     return parser
 
 

@@ -20,24 +20,15 @@ L_j = L_0 alpha^j, so |ln(rho / rho_target)| <= |ln alpha| picks at most one ste
 of a leg (rho ~ L^-2 moves by 2 |ln alpha| per step in log scale).
 """
 
-import json
 from dataclasses import dataclass, replace
 from functools import cached_property
-from pathlib import Path
 
 import numpy as np
-import yaml
 
 from openmm_rings.errors import ParameterError
-from openmm_rings.io import load_checkpoint, read_frames, read_observables
-from openmm_rings.io.layout import (
-    CHECKPOINT_FILE,
-    OBSERVABLES_FILE,
-    PROTOCOL_FILE,
-    STATUS_FILE,
-    TOPOLOGY_FILE,
-    TRAJECTORY_FILE,
-)
+from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE
+from openmm_rings.io.rundir import RunRecord
+from openmm_rings.protocol.schema import default
 
 from .branches import branches
 
@@ -82,8 +73,8 @@ class Leg:
         return self.rows[1:]
 
 
-class RunDirectory:
-    """A run directory, read lazily.
+class RunDirectory(RunRecord):
+    """A run directory, read lazily through :class:`openmm_rings.io.rundir.RunRecord`.
 
     Parameters
     ----------
@@ -98,7 +89,7 @@ class RunDirectory:
     """
 
     def __init__(self, path):
-        self.path = Path(path)
+        super().__init__(path)
         if not self.path.is_dir():
             raise ParameterError("RUN_DIR", f"{self.path} is not a directory")
         if not (self.path / OBSERVABLES_FILE).is_file():
@@ -117,75 +108,17 @@ class RunDirectory:
         """A label for the run: the protocol name, else the directory name."""
         return self.protocol.get("name") or self.path.name
 
-    # --- the records -------------------------------------------------------------
-
-    @cached_property
-    def protocol(self):
-        """The resolved protocol (dict); empty when ``protocol.yaml`` is missing."""
-        path = self.path / PROTOCOL_FILE
-        return yaml.safe_load(path.read_text()) if path.is_file() else {}
-
-    @cached_property
-    def status(self):
-        """The contents of ``status.json`` (dict); empty when missing."""
-        path = self.path / STATUS_FILE
-        return json.loads(path.read_text()) if path.is_file() else {}
-
-    @cached_property
-    def observables(self):
-        """Columns of ``observables.csv``: dict of (n_rows,) arrays, ``step`` order.
-
-        Only the rows the checkpoint counts: a run that is still going (or was killed)
-        may have written rows past its last checkpoint, which a resume cuts away.
-        """
-        return read_observables(self.path / OBSERVABLES_FILE, self._counted.get("rows"))
-
-    @cached_property
-    def _checkpoint_record(self):
-        """(arrays, metadata) of ``checkpoint.npz``, or (None, {}) without one."""
-        path = self.path / CHECKPOINT_FILE
-        return load_checkpoint(path) if path.is_file() else (None, {})
-
-    @property
-    def _counted(self):
-        """``rows`` and ``frames`` the checkpoint counts (empty without a checkpoint)."""
-        meta = self._checkpoint_record[1]
-        return {key: meta[key] for key in ("rows", "frames") if key in meta}
-
     @property
     def n_rows(self):
         """Rows of the observables table (the initial state and every step)."""
         return len(self.observables["step"])
 
     @property
-    def _checkpoint(self):
-        return self._checkpoint_record[0]
-
-    @cached_property
-    def ring_sizes(self):
-        """(n_rings,) monomers per ring, from the checkpoint, else from the topology.
-
-        Raises
-        ------
-        FileNotFoundError
-            When the directory holds neither file.
-        """
-        if self._checkpoint is not None:
-            return np.asarray(self._checkpoint["ring_sizes"], dtype=np.int64)
-        psf = self.path / TOPOLOGY_FILE
-        if not psf.is_file():
-            raise FileNotFoundError(f"{self.path} holds neither {CHECKPOINT_FILE} nor {psf.name}")
-        from openmm_rings.io import load_topology
-
-        residues = load_topology(psf).residues
-        return np.array([residue.n_atoms for residue in residues], dtype=np.int64)
-
-    @property
     def ring_K(self):
         """(n_rings,) bending stiffness per ring, or None without a checkpoint."""
-        if self._checkpoint is None:
+        if self.checkpoint is None:
             return None
-        return np.asarray(self._checkpoint["ring_K"], dtype=np.float64)
+        return np.asarray(self.checkpoint["ring_K"], dtype=np.float64)
 
     @cached_property
     def ring_index(self):
@@ -255,13 +188,14 @@ class RunDirectory:
 
     @cached_property
     def alpha(self):
-        """Compression factor per step: the protocol's ``step.alpha``, else estimated."""
+        """Compression factor per step: the protocol's ``step.alpha``, else estimated from
+        the rows, else the schema's default."""
         alpha = self.protocol.get("step", {}).get("alpha")
         if alpha is not None:
             return float(alpha)
         steps = np.abs(np.diff(np.log(self.observables["L"])))
         steps = steps[steps > 0]
-        return float(np.exp(-np.median(steps))) if steps.size else 0.9995
+        return float(np.exp(-np.median(steps))) if steps.size else default("step.alpha")
 
     @property
     def density_tolerance(self):
@@ -297,11 +231,6 @@ class RunDirectory:
 
     # --- frames ------------------------------------------------------------------
 
-    @property
-    def has_trajectory(self):
-        """Whether ``trajectory.nc`` exists."""
-        return (self.path / TRAJECTORY_FILE).is_file()
-
     @cached_property
     def frames(self):
         """Per-frame index joined to the observables, dict of (n_frames,) arrays.
@@ -317,13 +246,7 @@ class RunDirectory:
             empty = {key: np.zeros(0, dtype=np.int64) for key in keys}
             empty["turning"] = np.zeros(0, dtype=bool)
             return empty
-        import netCDF4
-
-        counted = slice(self._counted.get("frames"))
-        with netCDF4.Dataset(self.path / TRAJECTORY_FILE) as dataset:
-            dataset.set_auto_mask(False)
-            steps = np.asarray(dataset.variables["step"][counted], dtype=np.int64)
-            box = np.asarray(dataset.variables["box_length"][counted], dtype=np.float64)
+        steps, box, _ = self.frame_index
         table_steps = self.observables["step"]
         where = np.clip(np.searchsorted(table_steps, steps), 0, len(table_steps) - 1)
         rows = np.where(table_steps[where] == steps, where, -1)
@@ -361,15 +284,10 @@ class RunDirectory:
             raise IndexError(f"{self.path}: no frame {frame} joined to the observables")
         return int(position)
 
-    @cached_property
+    @property
     def has_precise_positions(self):
         """Whether the trajectory stores exact float64 ``positions``."""
-        if not self.has_trajectory:
-            return False
-        import netCDF4
-
-        with netCDF4.Dataset(self.path / TRAJECTORY_FILE) as dataset:
-            return "positions" in dataset.variables
+        return self.frame_index[2]
 
     def positions(self, frame):
         """(N, 3) float64 monomer positions of a frame (reduced units).
@@ -378,7 +296,7 @@ class RunDirectory:
         ``coordinates`` converted to float64.
         """
         if frame not in self._positions:
-            data = read_frames(self.path / TRAJECTORY_FILE, frames=slice(frame, frame + 1))
+            data = self.read_frames(slice(frame, frame + 1))
             key = "positions" if "positions" in data else "coordinates"
             if len(self._positions) >= _CACHED_FRAMES:
                 self._positions.pop(next(iter(self._positions)))
@@ -485,9 +403,9 @@ class RunDirectory:
         """
         from openmm_rings import Assembly
 
-        if self._checkpoint is None:
+        if self.checkpoint is None:
             raise FileNotFoundError(f"{self.path} holds no {CHECKPOINT_FILE}")
-        checkpoint = self._checkpoint
+        checkpoint = self.checkpoint
         return Assembly.from_arrays(
             checkpoint["ring_sizes"],
             checkpoint["ring_K"],

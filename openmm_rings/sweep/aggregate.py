@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from openmm_rings.sweep.summary import SUMMARY_FILE
+from openmm_rings.io.layout import SUMMARY_FILE, SWEEP_FILE
 
 AGGREGATE_FILE = "aggregate.csv"
 _SEED_AXES = ("seed", "system.seed")
@@ -16,7 +16,7 @@ _HEADLINES = ("rho_J", "Z_J", "rho_b")
 
 def is_sweep_directory(path):
     """Whether a directory was written by ``openmm-rings sweep``."""
-    return (Path(path) / "sweep.yaml").exists() and (Path(path) / SUMMARY_FILE).exists()
+    return (Path(path) / SWEEP_FILE).exists() and (Path(path) / SUMMARY_FILE).exists()
 
 
 def aggregate(directory):
@@ -38,7 +38,7 @@ def aggregate(directory):
     rows : list of dict
     """
     directory = Path(directory)
-    axes = [a for a in yaml.safe_load((directory / "sweep.yaml").read_text())["axes"]
+    axes = [a for a in yaml.safe_load((directory / SWEEP_FILE).read_text())["axes"]
             if a not in _SEED_AXES]
     with open(directory / SUMMARY_FILE, newline="") as handle:
         runs = list(csv.DictReader(handle))

@@ -8,18 +8,16 @@ times) and the new attempt resumes. A task that raises is retried ``retries`` ti
 Re-running the sweep command skips finished runs and resumes unfinished ones.
 """
 
-import json
 import time
 from pathlib import Path
 
 import yaml
 
 from openmm_rings.io import atomic_write_text, run_lock
-from openmm_rings.io.layout import PROTOCOL_FILE, STATUS_FILE
+from openmm_rings.io.layout import PROTOCOL_FILE, SWEEP_FILE
+from openmm_rings.io.rundir import is_done, read_protocol, read_status
 from openmm_rings.protocol.runner import Run
 from openmm_rings.sweep.summary import write_summary
-
-SWEEP_FILE = "sweep.yaml"
 
 
 class _Silent:
@@ -54,11 +52,11 @@ def run_task(protocol, directory, platform=None):
     directory = Path(directory)
     with run_lock(directory):
         stored = directory / PROTOCOL_FILE
-        if stored.exists() and yaml.safe_load(stored.read_text()) != protocol:
+        if stored.exists() and read_protocol(directory) != protocol:
             raise RuntimeError(f"{stored} holds another protocol; refusing to mix runs")
         run = Run(protocol, directory, platform)
         if run.complete:
-            return json.loads((directory / STATUS_FILE).read_text())
+            return read_status(directory)
         return run.execute(progress=_Silent(), lock=False)
 
 
@@ -148,7 +146,7 @@ def run_sweep(sweep, directory, client, platform=None, stream=None):
             sort_keys=False,
         ),
     )
-    pending = [r for r in sweep.runs if not _is_done(directory / r.name)]
+    pending = [r for r in sweep.runs if not is_done(directory / r.name)]
     done_before = len(sweep.runs) - len(pending)
     stream.write(
         f"sweep {sweep.name}: {len(sweep.runs)} runs, {done_before} already done, "
@@ -186,7 +184,3 @@ def run_sweep(sweep, directory, client, platform=None, stream=None):
         stream.flush()
     return write_summary(sweep, directory)
 
-
-def _is_done(run_directory):
-    status = run_directory / STATUS_FILE
-    return status.exists() and json.loads(status.read_text()).get("status") == "done"

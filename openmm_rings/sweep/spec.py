@@ -189,7 +189,7 @@ def _expand(base_text, parameters):
     try:
         resolved = resolve(protocol, minimizer_options=validate_options)
     except ParameterError as err:
-        raise ParameterError(f"{name}: {err.field}", str(err).split(": ", 1)[1]) from None
+        raise ParameterError(f"{name}: {err.field}", err.message) from None
     resolved["name"] = name
     return SweepRun(name=name, parameters=parameters, protocol=resolved)
 

@@ -1,35 +1,15 @@
 """The sweep summary: one row per run with its parameters, status and headline results."""
 
 import csv
-import json
 from pathlib import Path
 
 import numpy as np
 
-from openmm_rings.io import is_locked, read_observables
-from openmm_rings.io.layout import OBSERVABLES_FILE, STATUS_FILE
+from openmm_rings.io.layout import SUMMARY_FILE
+from openmm_rings.io.rundir import RunRecord, run_status
 from openmm_rings.results.branches import branch_table, cycle_table
 
-SUMMARY_FILE = "summary.csv"
-
-
-def run_status(directory):
-    """The state of a run directory.
-
-    Returns
-    -------
-    str
-        ``done``; ``failed`` (stopped by an error or a signal; resumable); ``running``
-        (a process holds the directory's lock); ``stopped`` (``status.json`` says
-        running but no process holds the lock: killed, resumable); ``pending``
-        (nothing started).
-    """
-    status_file = Path(directory) / STATUS_FILE
-    locked = is_locked(directory)
-    if not status_file.exists():
-        return "running" if locked else "pending"
-    status = json.loads(status_file.read_text())["status"]
-    return "stopped" if status == "running" and not locked else status
+__all__ = ["SUMMARY_FILE", "headline", "run_status", "write_summary"]
 
 
 def headline(directory):
@@ -41,13 +21,14 @@ def headline(directory):
         ``steps``, ``wall_s`` (summed minimization wall time), ``rho_J``, ``Z_J``,
         ``rho_b`` (';'-joined, one per compression leg, so a compression-only run has
         its own; a compression that never jams gives ``nan``) and ``loop_area`` of the
-        last complete cycle; empty strings where the run has no data yet.
+        last complete cycle; empty strings where the run has no data yet. Rows are
+        read as of the run's last checkpoint (:class:`openmm_rings.io.rundir.RunRecord`).
     """
-    path = Path(directory) / OBSERVABLES_FILE
+    record = RunRecord(directory)
     out = {"steps": "", "wall_s": "", "rho_J": "", "Z_J": "", "rho_b": "", "loop_area": ""}
-    if not path.exists():
+    if not record.has_observables:
         return out
-    observables = read_observables(path)
+    observables = record.observables
     if len(observables["step"]) == 0:
         return out
     cycles = cycle_table(observables)
