@@ -1,12 +1,12 @@
 """From a run directory to the paper's tables and figures (SPEC sections 5-7).
 
-- :mod:`.rundir`: :class:`RunDirectory`, read-only access to a run, frames joined to
-  their observables rows (leg, direction, cycle);
-- :mod:`.branches`: per-leg, per-cycle and leg-against-leg (memory) tables from the
-  observables;
-- :mod:`.tables`: limit-cycle convergence and hysteresis from the observables;
-- :mod:`.structure`: frame-level tables (stroboscopic series, defects, frame series,
-  monomer stress, D2min);
+- :mod:`.rundir`: :class:`RunDirectory`, a run read through
+  :class:`openmm_rings.io.rundir.RunRecord`, frames joined to their observables rows
+  (leg, direction, cycle); :mod:`.legs` cuts the rows into legs;
+- :mod:`.tables`: one module per table (``FILE``, ``COLUMNS``, ``compute(analysis)``)
+  and the registry :data:`~.tables.TABLES` of them;
+- :mod:`.structure`: the structure of each frame (shapes, Voronoi), cached, and the
+  frames that the frame-level tables compare;
 - :mod:`.run_analysis`: :class:`RunAnalysis` and :func:`analyze` (``openmm-rings
   analyze``);
 - :mod:`.plots`, :mod:`.panels`, :mod:`.maps`, :mod:`.figures`: drawing primitives,
@@ -16,20 +16,21 @@
   per-figure scripts of ``analysis/``.
 
 The names below are imported on first use, so that importing one submodule (the
-sweep summary needs only :mod:`.branches`) does not load matplotlib.
+sweep summary needs only two tables) does not load matplotlib.
 """
 
 import importlib
 
 _EXPORTS = {
-    "BRANCH_COLUMNS": "branches",
-    "CYCLE_COLUMNS": "branches",
-    "branch_table": "branches",
-    "branches": "branches",
-    "compare_branches": "branches",
-    "cycle_table": "branches",
-    "MEMORY_COLUMNS": "branches",
-    "memory_table": "branches",
+    "BRANCH_COLUMNS": "tables.branches",
+    "CYCLE_COLUMNS": "tables.cycles",
+    "branch_table": "tables.branches",
+    "branches": "legs",
+    "compare_branches": "tables.memory",
+    "cycle_table": "tables.cycles",
+    "MEMORY_COLUMNS": "tables.memory",
+    "memory_table": "tables.memory",
+    "TABLES": "tables",
     "Leg": "rundir",
     "RunDirectory": "rundir",
     "RunAnalysis": "run_analysis",

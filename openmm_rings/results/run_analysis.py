@@ -34,17 +34,10 @@ import numpy as np
 from openmm_rings.analysis import JAMMING_PRESSURE
 from openmm_rings.errors import ParameterError
 
-from . import jamming, structure, tables
-from .branches import (
-    BRANCH_COLUMNS,
-    CYCLE_COLUMNS,
-    MEMORY_COLUMNS,
-    branch_table,
-    cycle_table,
-    memory_table,
-)
+from . import structure
 from .options import MAX_SERIES_FRAMES, check_densities, check_grid
 from .rundir import RunDirectory
+from .tables import TABLES, limit_cycle, write_table
 
 ANALYSIS_DIR = "analysis"
 NOTES_FILE = "notes.txt"
@@ -88,6 +81,7 @@ class RunAnalysis:
         self.grid = check_grid(grid)
         self.p_j = p_j
         self.notes = []
+        self._tables = {}
 
     @property
     def label(self):
@@ -99,60 +93,49 @@ class RunAnalysis:
         """The :class:`.structure.FrameStructures` cache of this run."""
         return structure.FrameStructures(self.run, self.grid)
 
-    def _keep(self, result):
-        *values, notes = result
-        self.notes.extend(notes)
-        return values[0] if len(values) == 1 else tuple(values)
+    def table(self, name):
+        """The :class:`~.tables.Table` of a registered table (:data:`.tables.TABLES`),
+        computed on first use; its notes join :attr:`notes`."""
+        if name not in self._tables:
+            table = TABLES[name].compute(self)
+            self.notes.extend(table.notes)
+            self._tables[name] = table
+        return self._tables[name]
 
-    @cached_property
+    @property
     def branch_rows(self):
-        """:func:`.branches.branch_table` of the run."""
-        rows = branch_table(self.run.observables, self.p_j)
-        if not rows:
-            self.notes.append("branches: the run has not taken a step yet")
-        return rows
+        """Rows of ``branches.csv`` (:func:`.tables.branches.branch_table`)."""
+        return self.table("branches").rows
 
-    @cached_property
+    @property
     def cycle_rows(self):
-        """:func:`.branches.cycle_table` of the run."""
-        rows = cycle_table(self.run.observables, self.p_j)
-        ended = {entry[0] for entry in self.run.complete_cycles}
-        if any(row["cycle"] not in ended for row in rows):
-            self.notes.append("cycles: the last cycle has not ended yet and is left out")
-            rows = [row for row in rows if row["cycle"] in ended]
-        if not rows:
-            self.notes.append(
-                "cycles: no complete cycle (a compression followed by a decompression)"
-            )
-        return rows
+        """Rows of ``cycles.csv``: complete cycles (:func:`.tables.cycles.cycle_table`)."""
+        return self.table("cycles").rows
 
-    @cached_property
+    @property
     def memory_rows(self):
-        """:func:`.branches.memory_table` of the run (Fig. 4's return-point test)."""
-        rows = memory_table(self.run.observables)
-        if not rows:
-            self.notes.append("memory: no two legs of one direction share 3 densities")
-        return rows
+        """Rows of ``memory.csv`` (Fig. 4's return-point test)."""
+        return self.table("memory").rows
 
     @cached_property
     def probes(self):
         """Probe densities of the limit-cycle table."""
-        return tables.probe_densities(self.run, self.densities)
+        return limit_cycle.probe_densities(self.run, self.densities)
 
-    @cached_property
+    @property
     def limit_cycle_rows(self):
-        """:func:`.tables.limit_cycle_table` at :attr:`probes`."""
-        return self._keep(tables.limit_cycle_table(self.run, self.probes))
+        """Rows of ``limit_cycle.csv``: P at :attr:`probes` on every leg."""
+        return self.table("limit_cycle").rows
 
-    @cached_property
+    @property
     def jamming_rows(self):
-        """:func:`.jamming.jamming_contact_table`: the contact network at each rho_J."""
-        return self._keep(jamming.jamming_contact_table(self.run, self.p_j))
+        """Rows of ``jamming.csv``: the contact network at each rho_J."""
+        return self.table("jamming").rows
 
-    @cached_property
+    @property
     def hysteresis_rows(self):
-        """:func:`.tables.hysteresis_table` of the last complete cycle."""
-        return self._keep(tables.hysteresis_table(self.run))
+        """Rows of ``hysteresis.csv``: dP(rho) of the last complete cycle."""
+        return self.table("hysteresis").rows
 
     @cached_property
     def defect_densities(self):
@@ -161,56 +144,44 @@ class RunAnalysis:
         chosen = self.densities or self.run.frame_densities()
         return list(chosen) or self.run.turning_densities(1)[:1]
 
-    def _frames_needed(self, what):
+    def frames_needed(self, what):
+        """Whether the run has frames; if not, a note that ``what`` needs them."""
         if self.run.n_frames:
             return True
         self.notes.append(f"{what}: the run has no trajectory frames")
         return False
 
-    @cached_property
+    @property
     def strobe_rows(self):
-        """:func:`.structure.stroboscopic_table`."""
-        if not self._frames_needed("stroboscopic series"):
-            return []
-        return self._keep(structure.stroboscopic_table(self.run, self.structures))
+        """Rows of ``stroboscopic.csv``."""
+        return self.table("stroboscopic").rows
 
-    @cached_property
+    @property
     def defect_rows(self):
-        """:func:`.structure.defect_table` at :attr:`defect_densities`."""
-        if not self._frames_needed("defects"):
-            return []
-        return self._keep(structure.defect_table(self.run, self.structures, self.defect_densities))
+        """Rows of ``defects.csv`` at :attr:`defect_densities`."""
+        return self.table("defects").rows
 
-    @cached_property
+    @property
     def frame_series_rows(self):
-        """:func:`.structure.frame_series_table`."""
-        if not self._frames_needed("frame series"):
-            return []
-        if self.max_frames and self.run.n_frames > self.max_frames:
-            self.notes.append(
-                f"frame series: skipped, {self.run.n_frames} frames is more than "
-                f"--max-frames {self.max_frames}"
-            )
-            return []
-        return self._keep(structure.frame_series_table(self.run, self.structures))
+        """Rows of ``frame_series.csv`` (empty past ``max_frames`` frames)."""
+        return self.table("frame_series").rows
 
     @cached_property
-    def _shared_densities(self):
+    def shared_densities(self):
+        """Densities of the monomer stress and D2min: the requested ones, else the
+        protocol's ``output.densities``, else None (chosen from the frames)."""
         return self.densities or self.run.frame_densities() or None
 
-    @cached_property
+    @property
     def stress(self):
-        """``(rows, samples)`` of :func:`.structure.monomer_stress_table`."""
-        if not self._frames_needed("monomer stress"):
-            return [], {}
-        return self._keep(structure.monomer_stress_table(self.run, self._shared_densities))
+        """``(rows, samples)`` of ``monomer_stress.csv`` and ``.npz``."""
+        table = self.table("monomer_stress")
+        return table.rows, table.arrays
 
-    @cached_property
+    @property
     def d2min_rows(self):
-        """:func:`.structure.d2min_table`."""
-        if not self._frames_needed("D2min"):
-            return []
-        return self._keep(structure.d2min_table(self.run, self.structures, self._shared_densities))
+        """Rows of ``d2min.csv``."""
+        return self.table("d2min").rows
 
     def strobe_group(self, direction=1, rho=None):
         """Stroboscopic rows of one turning density (default: the most visited one)."""
@@ -227,40 +198,24 @@ class RunAnalysis:
         ]
 
 
-TABLES = (
-    ("branches.csv", "branch_rows", BRANCH_COLUMNS),
-    ("cycles.csv", "cycle_rows", CYCLE_COLUMNS),
-    ("memory.csv", "memory_rows", MEMORY_COLUMNS),
-    ("limit_cycle.csv", "limit_cycle_rows", tables.LIMIT_CYCLE_COLUMNS),
-    ("hysteresis.csv", "hysteresis_rows", tables.HYSTERESIS_COLUMNS),
-    ("jamming.csv", "jamming_rows", jamming.JAMMING_COLUMNS),
-    ("stroboscopic.csv", "strobe_rows", structure.STROBE_COLUMNS),
-    ("defects.csv", "defect_rows", structure.DEFECT_COLUMNS),
-    ("frame_series.csv", "frame_series_rows", structure.FRAME_SERIES_COLUMNS),
-    ("d2min.csv", "d2min_rows", structure.D2MIN_COLUMNS),
-)
-
-
 def write_tables(analysis, out):
-    """Write every non-empty table of a :class:`RunAnalysis` into ``out``.
+    """Write every non-empty table of :data:`.tables.TABLES` into ``out``.
 
     Returns
     -------
     list of Path
-        The files written.
+        The files written (a table's ``.npz`` of arrays right after its CSV).
     """
     out = Path(out)
     written = []
-    for name, attribute, columns in TABLES:
-        rows = getattr(analysis, attribute)
-        if rows:
-            tables.write_table(out / name, rows, columns)
-            written.append(out / name)
-    rows, samples = analysis.stress
-    if rows:
-        tables.write_table(out / "monomer_stress.csv", rows, structure.STRESS_COLUMNS)
-        np.savez(out / "monomer_stress.npz", **samples)
-        written += [out / "monomer_stress.csv", out / "monomer_stress.npz"]
+    for name, module in TABLES.items():
+        table = analysis.table(name)
+        if table.rows:
+            write_table(out / module.FILE, table.rows, module.COLUMNS)
+            written.append(out / module.FILE)
+            if table.arrays:
+                np.savez(out / module.FILE.replace(".csv", ".npz"), **table.arrays)
+                written.append(out / module.FILE.replace(".csv", ".npz"))
     return written
 
 

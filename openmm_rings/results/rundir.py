@@ -6,7 +6,7 @@ a subset of the steps, each carrying its ``step``) and the rings (``checkpoint.n
 A frame is joined to its observables row by its step, which gives it a leg, a
 direction and a cycle.
 
-Legs are the schedule's legs as :func:`openmm_rings.results.branches.branches` cuts
+Legs are the schedule's legs as :func:`openmm_rings.results.legs.branches` cuts
 them: the rows of one leg, with the state the leg starts from prepended, so that a
 turning point (the last row of a leg) is also the first sample of the next leg. A
 frame belongs to the leg of its own row only, so every frame is in exactly one leg.
@@ -30,7 +30,7 @@ from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE
 from openmm_rings.io.rundir import RunRecord
 from openmm_rings.protocol.schema import default
 
-from .branches import branches
+from .legs import branches
 
 _CACHED_FRAMES = 8
 

@@ -1,11 +1,10 @@
-"""Frame-level tables of a run: stroboscopic series, defects, frame series, D2min, P_m.
+"""The structure of a run's frames, and the frames that tables compare.
 
 Each frame is analysed once (:class:`FrameStructures`: ring shapes and a grid
-Voronoi tessellation, SPEC section 6) and the tables compare frames with the array
-functions of :mod:`openmm_rings.analysis`, with the definitions that
-:class:`~openmm_rings.analysis.StroboscopicSeries` uses. Every table function
-returns ``(rows, notes)``: a list of dicts (one per table row) and a list of strings
-saying what could not be computed and why.
+Voronoi tessellation, SPEC section 6); the frame-level tables of :mod:`.tables`
+compare frames with the array functions of :mod:`openmm_rings.analysis`, with the
+definitions that :class:`~openmm_rings.analysis.StroboscopicSeries` uses.
+:func:`turning_groups` and :func:`shared_frame_densities` choose the frames.
 """
 
 import math
@@ -19,73 +18,10 @@ from openmm_rings.analysis import (
     asphericity_change,
     bond_length_fluctuation,
     broken_bond_fraction,
-    d2min,
     mean_squared_displacement,
-    monomer_pressure,
-    monomer_pressure_difference,
     orientation_change,
 )
-from openmm_rings.geometry import minimum_image
 
-STROBE_COLUMNS = (
-    "rho_turn",
-    "direction",
-    "visit",
-    "cycle_a",
-    "cycle_b",
-    "frame_a",
-    "frame_b",
-    "f_b",
-    "msd",
-    "msd_over_rg2",
-    "dL2",
-    "mean_cos_dtheta",
-    "mean_abs_da",
-    "mean_cos_dtheta_last",
-)
-DEFECT_COLUMNS = (
-    "rho_target",
-    "rho",
-    "frame",
-    "step",
-    "cycle",
-    "leg",
-    "direction",
-    "N_def",
-    "defect_fraction",
-    "n_z5",
-    "n_z6",
-    "n_z7",
-    "n_other",
-)
-FRAME_SERIES_COLUMNS = (
-    "frame",
-    "step",
-    "rho",
-    "P",
-    "cycle",
-    "leg",
-    "direction",
-    "N_def",
-    "defect_fraction",
-    "f_b",
-    "msd_nonaffine",
-)
-D2MIN_COLUMNS = ("cycle", "rho", "delta_rho", "path", "frame_a", "frame_b", "ring", "D2min")
-STRESS_COLUMNS = (
-    "cycle",
-    "rho",
-    "delta_rho",
-    "frame_compression",
-    "frame_decompression",
-    "P_compression",
-    "P_decompression",
-    "mean_dP_m",
-    "std_dP_m",
-    "median_dP_m",
-    "n_monomers",
-    "precise",
-)
 MAX_SHARED_DENSITIES = 6
 """Shared frame densities used for P_m and D2min when none were asked for."""
 
@@ -234,104 +170,6 @@ def turning_groups(run):
     return groups
 
 
-def stroboscopic_table(run, structures):
-    """Consecutive visits of each turning density compared (f_b, <dr^2>, dL^2, ...).
-
-    ``mean_cos_dtheta_last`` is <cos dtheta> between the later frame and the last
-    frame of its group (the paper's orientation change relative to the last state).
-    """
-    rows, notes = [], []
-    for rho_turn, direction, frames in turning_groups(run):
-        if frames.size < 2:
-            notes.append(
-                f"stroboscopic series at rho = {rho_turn:.6g} (direction {direction:+d}): "
-                "visited once, nothing to compare"
-            )
-            continue
-        last = structures(frames[-1])
-        for visit, (a, b) in enumerate(zip(frames[:-1], frames[1:], strict=True), start=1):
-            first, second = structures(a), structures(b)
-            row = {
-                "rho_turn": rho_turn,
-                "direction": direction,
-                "visit": visit,
-                "cycle_a": run.frame_info(a)["cycle"],
-                "cycle_b": run.frame_info(b)["cycle"],
-                "frame_a": int(a),
-                "frame_b": int(b),
-            }
-            row.update(compare(first, second))
-            row["mean_cos_dtheta_last"] = float(
-                np.mean(orientation_change(second.directions, last.directions))
-            )
-            rows.append(row)
-    if not run.n_frames:
-        notes.append("stroboscopic series: the run has no trajectory frames")
-    return rows, notes
-
-
-def defect_table(run, structures, densities):
-    """Defect content and the fraction of rings with z != 6 at each frame density."""
-    rows, notes = [], []
-    for target in densities:
-        hits = run.frames_at_density(target)
-        if not hits:
-            notes.append(
-                f"defects at rho = {target:.6g}: no frame within half a grid step "
-                "(add it to output.densities)"
-            )
-        for frame, leg in hits:
-            structure = structures(frame)
-            info = run.frame_info(frame)
-            z = structure.coordination
-            rows.append(
-                {
-                    "rho_target": float(target),
-                    "rho": info["rho"],
-                    "frame": frame,
-                    "step": info["step"],
-                    "cycle": leg.cycle,
-                    "leg": leg.number,
-                    "direction": leg.direction,
-                    "N_def": structure.defect_content,
-                    "defect_fraction": structure.defect_fraction,
-                    "n_z5": int(np.sum(z == 5)),
-                    "n_z6": int(np.sum(z == 6)),
-                    "n_z7": int(np.sum(z == 7)),
-                    "n_other": int(np.sum((z < 5) | (z > 7))),
-                }
-            )
-    return rows, notes
-
-
-def frame_series_table(run, structures):
-    """Every frame in order: N_def, and f_b and non-affine <dr^2> since the previous frame.
-
-    ``msd_nonaffine`` is the mean of |c_B - (L_B / L_A) c_A|^2 (minimum image in
-    L_B): the displacement of ring centres with the affine part of the box change
-    taken out.
-    """
-    rows, previous = [], None
-    for position, frame in enumerate(run.frames["frame"]):
-        current = structures(frame, keep=False)
-        info = {key: values[position].item() for key, values in run.frames.items()}
-        row = {key: info[key] for key in ("frame", "step", "rho", "P", "cycle", "leg", "direction")}
-        row.update(N_def=current.defect_content, defect_fraction=current.defect_fraction)
-        if previous is None:
-            row.update(f_b=float("nan"), msd_nonaffine=float("nan"))
-        else:
-            scale = current.box_length / previous.box_length
-            step = minimum_image(current.centers - scale * previous.centers, current.box_length)
-            row.update(
-                f_b=broken_bond_fraction(previous.neighbors, current.neighbors),
-                msd_nonaffine=float(np.mean(np.einsum("ij,ij->i", step, step))),
-            )
-        rows.append(row)
-        previous = current
-    notes = [] if rows else ["frame series: the run has no trajectory frames"]
-    return rows, notes
-
-
 def shared_frame_densities(run, densities=None, max_densities=MAX_SHARED_DENSITIES):
     """Frame pairs at the same density on both legs of the last complete cycle.
 
@@ -379,107 +217,3 @@ def shared_frame_densities(run, densities=None, max_densities=MAX_SHARED_DENSITI
         keep = np.unique(np.linspace(0, len(pairs) - 1, max_densities).round().astype(int))
         pairs = [pairs[k] for k in keep]
     return cycle, pairs, turning
-
-
-def monomer_stress_table(run, densities=None):
-    """dP_m = P_m(decompression) - P_m(compression) at shared densities of the last cycle.
-
-    Both frames are re-evaluated in float64 (:meth:`openmm_rings.Assembly.evaluate`).
-
-    Returns
-    -------
-    rows : list of dict
-        :data:`STRESS_COLUMNS`, one per density.
-    samples : dict of str to ndarray
-        ``dP_m_<k>`` (N,) per row k and ``rho`` (n_rows,).
-    notes : list of str
-    """
-    notes = []
-    cycle, pairs, turning = shared_frame_densities(run, densities)
-    if cycle is None:
-        return [], {}, ["monomer stress: no complete cycle"]
-    if not pairs:
-        return (
-            [],
-            {},
-            [f"monomer stress: no frames at a shared density on both legs of cycle {cycle}"],
-        )
-    try:
-        assembly = run.assembly()
-    except FileNotFoundError as err:
-        return [], {}, [f"monomer stress: {err} (ring stiffnesses unknown)"]
-    precise = run.has_precise_positions
-    if not precise:
-        notes.append(
-            "monomer stress: the trajectory holds only float32 coordinates; stiff bonds make "
-            "P_m from rounded positions unreliable (set output.precise_frames: true)"
-        )
-    rho_t = float(run.observables["rho"][run.frames["row"][run.frames["frame"] == turning][0]])
-    rows, samples = [], {}
-    for k, (rho, frame_c, frame_d) in enumerate(pairs):
-        evaluated = []
-        for frame in (frame_c, frame_d):
-            length = run.box_length(frame)
-            evaluation = assembly.evaluate(run.positions(frame), length)
-            evaluated.append((evaluation, monomer_pressure(evaluation.monomer_virial, length)))
-        delta = monomer_pressure_difference(evaluated[0][1], evaluated[1][1])
-        samples[f"dP_m_{k}"] = delta
-        rows.append(
-            {
-                "cycle": cycle,
-                "rho": rho,
-                "delta_rho": rho_t - rho,
-                "frame_compression": frame_c,
-                "frame_decompression": frame_d,
-                "P_compression": evaluated[0][0].pressure,
-                "P_decompression": evaluated[1][0].pressure,
-                "mean_dP_m": float(delta.mean()),
-                "std_dP_m": float(delta.std()),
-                "median_dP_m": float(np.median(delta)),
-                "n_monomers": int(delta.size),
-                "precise": precise,
-            }
-        )
-    samples["rho"] = np.array([row["rho"] for row in rows])
-    return rows, samples, notes
-
-
-def d2min_table(run, structures, densities=None):
-    """D2min per ring, forward (rho_t - drho -> rho_t) and reverse (rho_t -> rho_t - drho).
-
-    Uses the last complete cycle: the compression frame at rho_t - drho and the
-    turning frame at rho_t (forward), the turning frame and the decompression frame
-    at rho_t - drho (reverse); neighbours are the first frame's Voronoi neighbours.
-    """
-    cycle, pairs, turning = shared_frame_densities(run, densities)
-    if cycle is None:
-        return [], ["D2min: no complete cycle"]
-    if turning is None:
-        return [], [f"D2min: no frame at the turning point of cycle {cycle}"]
-    if not pairs:
-        return [], [f"D2min: no frames at a shared density on both legs of cycle {cycle}"]
-    top = structures(turning)
-    rho_t = run.frame_info(turning)["rho"]
-    rows = []
-    for rho, frame_c, frame_d in pairs:
-        for path, first, second in (
-            ("forward", structures(frame_c), top),
-            ("reverse", top, structures(frame_d)),
-        ):
-            values = d2min(
-                first.centers, second.centers, first.neighbors, first.box_length, second.box_length
-            )
-            rows.extend(
-                {
-                    "cycle": cycle,
-                    "rho": rho,
-                    "delta_rho": rho_t - rho,
-                    "path": path,
-                    "frame_a": first.frame,
-                    "frame_b": second.frame,
-                    "ring": ring,
-                    "D2min": float(value),
-                }
-                for ring, value in enumerate(values)
-            )
-    return rows, []

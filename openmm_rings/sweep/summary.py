@@ -7,7 +7,8 @@ import numpy as np
 
 from openmm_rings.io.layout import SUMMARY_FILE
 from openmm_rings.io.rundir import RunRecord, run_status
-from openmm_rings.results.branches import branch_table, cycle_table
+from openmm_rings.results.tables.branches import branch_table
+from openmm_rings.results.tables.cycles import cycle_table
 
 __all__ = ["SUMMARY_FILE", "headline", "run_status", "write_summary"]
 

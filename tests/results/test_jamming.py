@@ -5,7 +5,7 @@ import numpy as np
 from openmm_rings.analysis import contact_numbers, load_bearing, ring_contacts
 from openmm_rings.analysis.branches import JAMMING_PRESSURE
 from openmm_rings.results import RunDirectory
-from openmm_rings.results.jamming import jamming_contact_table
+from openmm_rings.results.tables.jamming import jamming_contact_table
 
 
 def test_the_jamming_step_is_counted_with_and_without_rattlers(every_step_run):

@@ -6,7 +6,7 @@ import pytest
 
 from openmm_rings.errors import ParameterError
 from openmm_rings.results import RunAnalysis, RunDirectory, compare_branches
-from openmm_rings.results.branches import branches
+from openmm_rings.results.legs import branches
 from openmm_rings.results.tables import limit_cycle_table, probe_densities
 
 REL = 1e-9

@@ -6,7 +6,7 @@ each compression leg's jamming step is also counted with rattlers removed
 (:func:`openmm_rings.analysis.load_bearing`, recursively, at 2 and at 3 contacts). The
 step needs a frame; without one the row has ``frame = -1`` and no counts.
 
-Like :mod:`.tables`, :func:`jamming_contact_table` returns ``(rows, notes)``.
+``jamming.csv`` (:func:`compute`).
 """
 
 import numpy as np
@@ -14,6 +14,9 @@ import numpy as np
 from openmm_rings.analysis import contact_numbers, load_bearing, ring_contacts
 from openmm_rings.analysis.branches import JAMMING_PRESSURE
 
+from ._table import Table
+
+FILE = "jamming.csv"
 JAMMING_COLUMNS = (
     "leg",
     "cycle",
@@ -31,6 +34,12 @@ JAMMING_COLUMNS = (
 """``contacts_histogram``: rings with 0, 1, 2, ... contacts, ';'-joined; ``rattlers_k``
 and ``Z_k``: rings outside the k-core of the contact network and the mean contact number
 of the rings in it."""
+COLUMNS = JAMMING_COLUMNS
+
+
+def compute(analysis):
+    """:func:`jamming_contact_table` of the run (:class:`.Table`)."""
+    return Table(*jamming_contact_table(analysis.run, analysis.p_j))
 
 
 def jamming_contact_table(run, p_j=JAMMING_PRESSURE):

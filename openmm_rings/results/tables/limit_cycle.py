@@ -1,36 +1,19 @@
-"""Tables of a run from its observables alone: limit-cycle convergence, hysteresis.
-
-Like :mod:`.structure`, table functions return ``(rows, notes)``; :func:`write_table`
-writes rows to CSV.
-"""
-
-import csv
+"""``limit_cycle.csv``: P at probe densities per leg, and its change since the last cycle."""
 
 import numpy as np
 
-from openmm_rings.analysis import hysteresis
+from ._table import Table
 
+FILE = "limit_cycle.csv"
 LIMIT_CYCLE_COLUMNS = ("probe", "cycle", "direction", "leg", "rho", "P", "dP_previous")
-HYSTERESIS_COLUMNS = ("cycle", "rho", "P_compression", "P_decompression", "dP")
+COLUMNS = LIMIT_CYCLE_COLUMNS
 AUTO_PROBES = 4
 """Probe densities chosen when neither the caller nor the protocol names any."""
 
 
-def write_table(path, rows, columns):
-    """Write rows (dicts) to a CSV file with the given columns, floats with ``repr``."""
-    with open(path, "w", newline="") as handle:
-        writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(columns)
-        for row in rows:
-            writer.writerow([_text(row.get(name, "")) for name in columns])
-
-
-def _text(value):
-    if isinstance(value, bool | np.bool_):
-        return str(bool(value))
-    if isinstance(value, float | np.floating):
-        return repr(float(value))
-    return str(value)
+def compute(analysis):
+    """:func:`limit_cycle_table` at the analysis' probes (:class:`.Table`)."""
+    return Table(*limit_cycle_table(analysis.run, analysis.probes))
 
 
 def probe_densities(run, requested=None):
@@ -96,44 +79,3 @@ def limit_cycle_table(run, probes):
         if not any(row["probe"] == probe for row in rows):
             notes.append(f"limit-cycle convergence: no leg reaches the probe rho = {probe:.6g}")
     return rows, notes
-
-
-def cycle_hysteresis(run, cycle_entry):
-    """dP(rho) = P_decompression - P_compression of one complete cycle.
-
-    Parameters
-    ----------
-    run : RunDirectory
-    cycle_entry : tuple
-        An entry of :attr:`RunDirectory.complete_cycles`.
-
-    Returns
-    -------
-    rho, delta_pressure : ndarray
-        On the densities both legs visit, increasing.
-    """
-    _, up, down = cycle_entry
-    rho, pressure = run.observables["rho"], run.observables["P"]
-    return hysteresis(rho[up.rows], pressure[up.rows], rho[down.rows], pressure[down.rows])
-
-
-def hysteresis_table(run):
-    """dP(rho) of the last complete cycle, with both branches' pressures."""
-    if not run.complete_cycles:
-        return [], ["hysteresis: no complete cycle (a compression followed by a decompression)"]
-    entry = run.complete_cycles[-1]
-    cycle, up, down = entry
-    shared, delta = cycle_hysteresis(run, entry)
-    rho, pressure = run.observables["rho"], run.observables["P"]
-    p_up = np.interp(shared, rho[up.rows], pressure[up.rows])
-    rows = [
-        {
-            "cycle": cycle,
-            "rho": float(r),
-            "P_compression": float(p),
-            "P_decompression": float(p + d),
-            "dP": float(d),
-        }
-        for r, p, d in zip(shared, p_up, delta, strict=True)
-    ]
-    return rows, []
