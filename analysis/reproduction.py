@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from openmm_rings.io.layout import FORK_FILE, OBSERVABLES_FILE
+from openmm_rings.results import TABLES as REGISTRY
 from openmm_rings.results import RunDirectory
 from openmm_rings.results.run_analysis import analyze
 
@@ -112,7 +113,7 @@ COPIED = ("protocol.yaml", "status.json")
 COPIED_IF_PRESENT = (FORK_FILE,)
 """Copied when the run has them (a run started with ``--from``)."""
 TABLES = ("branches", "cycles", "stroboscopic", "defects", "memory", "jamming")
-"""The analysis tables the numbers come from."""
+"""The analysis tables the numbers come from (names in :data:`openmm_rings.results.TABLES`)."""
 
 
 def read_csv(path):
@@ -391,7 +392,7 @@ def main(argv=None):
 
 
 def _tables(out):
-    return {name: read_csv(out / f"{name}.csv") for name in TABLES}
+    return {name: read_csv(out / REGISTRY[name].FILE) for name in TABLES}
 
 
 def _kept_runs(analyzed, out):

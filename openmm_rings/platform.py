@@ -1,6 +1,7 @@
 """OpenMM platforms, contexts and reading a state back in reduced units.
 
-Platform choice follows FINDINGS.md: the CPU platform evaluates WCA forces in single
+Platform choice follows the measured precision (README, "Precision, in short";
+``tests/test_system.py``): the CPU platform evaluates WCA forces in single
 precision and can neither reach nor verify |F| < 1e-7, so automatic choice takes the
 fastest *double-precision* platform present: CUDA, then OpenCL (``Precision=double``),
 then Reference. CPU is used only when asked for by name.

@@ -47,7 +47,7 @@ def test_double_platforms_match_numpy(platform, overlapping_assembly):
 
 
 def test_cpu_platform_agrees_within_single_precision(lammps_case):
-    """The CPU platform casts WCA positions to float32 (FINDINGS.md): ~1e-5 relative force error.
+    """The CPU platform casts WCA positions to float32 (README, Precision): ~1e-5 relative error.
 
     The bound 2e-4 of the global force norm is about 3000 float32 epsilons; the
     measured error on the reference set is 1e-5 to 5e-5.

@@ -4,12 +4,9 @@ A run is a sequence of quasistatic steps with density rho (monomers / L^2) and
 observables such as the pressure P (reduced units). A branch is a stretch of steps of
 one direction: compression (rho increasing, ``direction = +1``) or decompression
 (rho decreasing, ``direction = -1``). The per-branch functions take the arrays of one
-branch, as cut by :func:`split_branches`, and check that rho is strictly monotonic in
-the expected direction.
+branch (a run directory's legs are cut by :func:`openmm_rings.results.legs.branches`)
+and check that rho is strictly monotonic in the expected direction.
 """
-
-from itertools import pairwise
-from typing import NamedTuple
 
 import numpy as np
 
@@ -20,15 +17,6 @@ COMPRESSION = 1
 """Direction of a compression branch (rho increasing)."""
 DECOMPRESSION = -1
 """Direction of a decompression branch (rho decreasing)."""
-
-
-class Branch(NamedTuple):
-    """One monotonic stretch of a run."""
-
-    indices: slice
-    """Samples of the branch; consecutive branches share their turning sample."""
-    direction: int
-    """+1 for compression (rho increasing), -1 for decompression."""
 
 
 def _series(name, values, size=None):
@@ -51,37 +39,6 @@ def _branch(rho, direction=None):
         kind = "compression" if direction == COMPRESSION else "decompression"
         raise ValueError(f"rho must be a {kind} branch")
     return rho
-
-
-def split_branches(rho):
-    """Cut a run into monotonic branches at its turning points.
-
-    Parameters
-    ----------
-    rho : array_like, shape (n_steps,)
-        Density of each step, in run order.
-
-    Returns
-    -------
-    list of Branch
-        In run order. A turning sample ends one branch and starts the next. A step
-        that repeats a density joins the branch it lies in (so such a branch is not
-        strictly monotonic). Empty when rho never changes.
-    """
-    rho = _series("rho", rho)
-    signs = np.sign(np.diff(rho)).astype(np.int64)
-    moving = np.flatnonzero(signs)
-    if moving.size == 0:
-        return []
-    # A repeated density takes the direction of the last move before it.
-    last_move = np.maximum.accumulate(np.where(signs != 0, np.arange(signs.size), -1))
-    directions = signs[np.where(last_move < 0, moving[0], last_move)]
-    turns = np.flatnonzero(directions[1:] != directions[:-1]) + 1
-    bounds = np.concatenate(([0], turns, [signs.size]))
-    return [
-        Branch(slice(int(start), int(stop) + 1), int(directions[start]))
-        for start, stop in pairwise(bounds)
-    ]
 
 
 def bulk_modulus(rho, pressure):

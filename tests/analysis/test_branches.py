@@ -4,15 +4,12 @@ import numpy as np
 import pytest
 
 from openmm_rings.analysis import (
-    COMPRESSION,
-    DECOMPRESSION,
     branch_difference,
     buckling_density,
     bulk_modulus,
     hysteresis,
     jamming_density,
     loop_area,
-    split_branches,
     unjamming_density,
     z_at_jamming,
 )
@@ -42,20 +39,6 @@ def decompression_densities(box_length, n_steps):
 def compression():
     """300 compression steps from L = 1000 (rho 0.1 -> 0.135)."""
     return compression_densities(1000.0, 300)
-
-
-def test_split_branches_cuts_at_turning_points():
-    rho = np.array([1, 2, 3, 4, 3, 2, 2, 1, 2, 3], dtype=float)
-    branches = split_branches(rho)
-    assert [b.direction for b in branches] == [COMPRESSION, DECOMPRESSION, COMPRESSION]
-    assert [b.indices for b in branches] == [slice(0, 4), slice(3, 8), slice(7, 10)]
-    assert split_branches([2.0, 2.0, 2.0]) == []
-
-
-def test_leading_repeats_join_the_first_branch():
-    branches = split_branches([1.0, 1.0, 2.0, 3.0])
-    assert len(branches) == 1
-    assert branches[0].indices == slice(0, 4)
 
 
 def test_bulk_modulus_of_piecewise_linear_pressure(compression):
