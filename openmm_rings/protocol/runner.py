@@ -16,7 +16,6 @@ point, after the table and trajectory are flushed to disk; a resumed run truncat
 both to the checkpoint and continues, so its outputs equal an uninterrupted run's.
 """
 
-import hashlib
 import json
 import time
 from pathlib import Path
@@ -25,7 +24,6 @@ import numpy as np
 import yaml
 
 from openmm_rings import io
-from openmm_rings.assembly import Assembly
 from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
@@ -39,99 +37,19 @@ from openmm_rings.io.layout import (
 )
 from openmm_rings.io.rundir import is_done, read_fork_origin, read_protocol
 from openmm_rings.minimize import Minimizer
-from openmm_rings.population import RingPopulation
-from openmm_rings.protocol.minimizer_options import validate_options
 from openmm_rings.protocol.observe import COLUMNS, state_observables
+from openmm_rings.protocol.prepare import (
+    adopt_seed,
+    build_assembly,
+    holds_files,
+    load_protocol,
+    protocol_hash,
+)
 from openmm_rings.protocol.progress import Progress
 from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
-from openmm_rings.protocol.schema import resolve
 from openmm_rings.protocol.step import quasistatic_step
 
 FRAME_VARIABLES = ("density", "step", "cycle", "pressure")
-
-_SYSTEM_FIELDS = {
-    "n_rings",
-    "mean_monomers",
-    "mean_stiffness",
-    "size_polydispersity",
-    "stiffness_polydispersity",
-    "system",
-}
-
-
-def load_protocol(path):
-    """Read and resolve a protocol YAML file.
-
-    Raises
-    ------
-    ParameterError
-        ``protocol`` for a missing or unparsable file, else the invalid field.
-    """
-    try:
-        raw = yaml.safe_load(Path(path).read_text())
-    except FileNotFoundError:
-        raise ParameterError("protocol", f"no such file: {path}") from None
-    except yaml.YAMLError as err:
-        raise ParameterError("protocol", f"{path} is not valid YAML: {err}") from None
-    return resolve(raw, minimizer_options=validate_options)
-
-
-def build_assembly(protocol):
-    """The assembly a resolved protocol describes, generated at its starting density.
-
-    Raises
-    ------
-    ParameterError
-        With the field prefixed by its section (``system.n_rings``, ``initial.density``).
-    """
-    system, initial = protocol["system"], protocol["initial"]
-    overrides = {k: v for k, v in system.items() if k not in ("parameter_set", "seed")}
-    try:
-        population = RingPopulation.named(system["parameter_set"], **overrides)
-        return Assembly.generate(
-            population,
-            density=initial["density"],
-            packing_fraction=initial["packing_fraction"],
-            seed=system["seed"],
-            placement=initial["placement"],
-        )
-    except ParameterError as err:
-        section = "system" if err.field in _SYSTEM_FIELDS else "initial"
-        raise ParameterError(f"{section}.{err.field}", err.message) from None
-
-
-def protocol_hash(protocol):
-    """SHA-256 of a resolved protocol (key order ignored), stored with checkpoints."""
-    text = yaml.safe_dump(protocol, sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def holds_files(directory):
-    """Whether ``directory`` exists and holds anything besides its lock file."""
-    directory = Path(directory)
-    return directory.exists() and any(p.name != LOCK_FILE for p in directory.iterdir())
-
-
-def adopt_seed(protocol, protocol_path, stored):
-    """Take the stored run's seed when the protocol file leaves ``system.seed`` out.
-
-    :func:`resolve` draws a fresh seed for a file without one; continuing a run (or
-    forking one) from such a file must use the seed the stored run drew.
-
-    Parameters
-    ----------
-    protocol : dict
-        The resolved protocol, changed in place.
-    protocol_path : str or Path
-        The file it was read from.
-    stored : dict
-        The resolved protocol of the run directory being continued.
-    """
-    if protocol["system"]["seed"] != stored["system"]["seed"]:
-        given = yaml.safe_load(Path(protocol_path).read_text()).get("system", {})
-        if "seed" not in (given or {}):
-            protocol["system"]["seed"] = stored["system"]["seed"]
-
 
 class Run:
     """A protocol bound to a run directory.
@@ -290,7 +208,7 @@ class Run:
             row = self._row(cursor, planned.leg, planned.direction, result)
             state["observables"].append(row)
             if self._keeps_frame(cursor, planned.ends_leg):
-                self._write_frame(state, row)
+                self.write_frame(state["trajectory"], state["positions"], row)
             progress.update(row)
             if planned.ends_leg:
                 progress.leg_done(row)
@@ -358,7 +276,7 @@ class Run:
         }
         row = self._row(cursor, 0, 0, result)
         state["observables"].append(row)
-        self._write_frame(state, row)
+        self.write_frame(state["trajectory"], state["positions"], row)
         self._checkpoint(state)
         minimizer.restart()
         return state
@@ -402,9 +320,6 @@ class Run:
         if output["every"] and cursor.step % output["every"] == 0:
             return True
         return self.grid.grid_index(cursor.box_length) in self._frame_points
-
-    def _write_frame(self, state, row):
-        self.write_frame(state["trajectory"], state["positions"], row)
 
     @staticmethod
     def write_frame(trajectory, positions, row):

@@ -31,7 +31,7 @@ _EXPORTS = {
     "MEMORY_COLUMNS": "tables.memory",
     "memory_table": "tables.memory",
     "TABLES": "tables",
-    "Leg": "rundir",
+    "Leg": "legs",
     "RunDirectory": "rundir",
     "RunAnalysis": "run_analysis",
     "analyze": "run_analysis",

@@ -6,6 +6,8 @@ step), so consecutive legs share their turning sample. A cycle is one compressio
 the decompression after it (the ``cycle`` column).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 
 
@@ -30,3 +32,52 @@ def branches(observables):
         rows = np.concatenate([[rows[0] - 1], rows]) if rows[0] > 0 else rows
         out.append((rows, int(direction[rows[-1]]), int(observables["cycle"][rows[-1]])))
     return out
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One leg of a run.
+
+    Attributes
+    ----------
+    number : int
+        The ``leg`` column (global leg counter).
+    cycle : int
+        The ``cycle`` column of the leg's rows.
+    direction : int
+        +1 compression, -1 decompression.
+    rows : ndarray of int
+        Observables rows of the leg with its starting state prepended (the previous
+        leg's last row, or row 0 for the first leg).
+    complete : bool
+        Whether the leg has ended: another leg follows it, or the run is done. The
+        last leg of a run still in progress is not complete, and its last row is not
+        a turning point.
+    """
+
+    number: int
+    cycle: int
+    direction: int
+    rows: np.ndarray
+    complete: bool = True
+
+    @property
+    def turning_row(self):
+        """The leg's last row: the turning point it ends on."""
+        return int(self.rows[-1])
+
+    @property
+    def own_rows(self):
+        """The leg's own rows, without the prepended starting state."""
+        return self.rows[1:]
+
+
+def cluster_densities(values, tolerance):
+    """Group values whose ln differ by at most ``tolerance``; each group sorted."""
+    groups = []
+    for value in sorted(values):
+        if groups and abs(np.log(value / groups[-1][-1])) <= tolerance:
+            groups[-1].append(value)
+        else:
+            groups.append([value])
+    return groups

@@ -11,7 +11,8 @@ them: the rows of one leg, with the state the leg starts from prepended, so that
 turning point (the last row of a leg) is also the first sample of the next leg. A
 frame belongs to the leg of its own row only, so every frame is in exactly one leg.
 
-A run is read as of its last checkpoint: rows and frames written after it (by a run that
+A run is read as of its last checkpoint (through :class:`openmm_rings.io.rundir.RunRecord`,
+the one reader of run directories): rows and frames written after it (by a run that
 is still going, or was killed) are left out, as a resume would cut them, so a running run
 can be analysed while it runs.
 
@@ -20,7 +21,7 @@ L_j = L_0 alpha^j, so |ln(rho / rho_target)| <= |ln alpha| picks at most one ste
 of a leg (rho ~ L^-2 moves by 2 |ln alpha| per step in log scale).
 """
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from functools import cached_property
 
 import numpy as np
@@ -30,47 +31,9 @@ from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE
 from openmm_rings.io.rundir import RunRecord
 from openmm_rings.protocol.schema import default
 
-from .legs import branches
+from .legs import Leg, branches, cluster_densities
 
 _CACHED_FRAMES = 8
-
-
-@dataclass(frozen=True)
-class Leg:
-    """One leg of a run.
-
-    Attributes
-    ----------
-    number : int
-        The ``leg`` column (global leg counter).
-    cycle : int
-        The ``cycle`` column of the leg's rows.
-    direction : int
-        +1 compression, -1 decompression.
-    rows : ndarray of int
-        Observables rows of the leg with its starting state prepended (the previous
-        leg's last row, or row 0 for the first leg).
-    complete : bool
-        Whether the leg has ended: another leg follows it, or the run is done. The
-        last leg of a run still in progress is not complete, and its last row is not
-        a turning point.
-    """
-
-    number: int
-    cycle: int
-    direction: int
-    rows: np.ndarray
-    complete: bool = True
-
-    @property
-    def turning_row(self):
-        """The leg's last row: the turning point it ends on."""
-        return int(self.rows[-1])
-
-    @property
-    def own_rows(self):
-        """The leg's own rows, without the prepended starting state."""
-        return self.rows[1:]
 
 
 class RunDirectory(RunRecord):
@@ -225,7 +188,7 @@ class RunDirectory(RunRecord):
             for leg in self.legs
             if leg.direction == direction and leg.complete
         ]
-        groups = _cluster(ends, self.density_tolerance)
+        groups = cluster_densities(ends, self.density_tolerance)
         groups.sort(key=lambda g: (-len(g), -direction * g[0]))
         return [g[0] for g in groups]
 
@@ -412,14 +375,3 @@ class RunDirectory(RunRecord):
             float(self.observables["L"][-1]),
             positions=checkpoint["positions"],
         )
-
-
-def _cluster(values, tolerance):
-    """Group values whose ln differ by at most ``tolerance``; each group sorted."""
-    groups = []
-    for value in sorted(values):
-        if groups and abs(np.log(value / groups[-1][-1])) <= tolerance:
-            groups[-1].append(value)
-        else:
-            groups.append([value])
-    return groups
