@@ -9,13 +9,20 @@ properties; a property read before ``compute`` raises :class:`NotComputedError`.
 Modules: :mod:`.shape` (gyration tensor, asphericity, areas), :mod:`.contacts`
 (contact network, Z), :mod:`.voronoi` (monomer Voronoi, defects), :mod:`.strobe`
 (frame-to-frame comparisons), :mod:`.nonaffine` (D2min),
-:mod:`.branches` (per-step curves: B, rho_J, rho_b, hysteresis,
+:mod:`.curves` (per-step curves: B, rho_J, rho_b, hysteresis,
 branch differences), :mod:`.stress`
 (monomer pressure).
 """
 
 from ._common import NotComputedError
-from .branches import (
+from .contacts import (
+    WCA_CUTOFF,
+    contact_numbers,
+    load_bearing,
+    mean_contact_number,
+    ring_contacts,
+)
+from .curves import (
     COMPRESSION,
     DECOMPRESSION,
     JAMMING_PRESSURE,
@@ -27,13 +34,6 @@ from .branches import (
     loop_area,
     unjamming_density,
     z_at_jamming,
-)
-from .contacts import (
-    WCA_CUTOFF,
-    contact_numbers,
-    load_bearing,
-    mean_contact_number,
-    ring_contacts,
 )
 from .nonaffine import d2min
 from .shape import (

@@ -19,7 +19,7 @@ from openmm_rings.io.atomic import atomic_write_text
 from openmm_rings.io.checkpoint import load_checkpoint, save_checkpoint
 from openmm_rings.io.lock import RunLocked, is_locked, run_lock
 from openmm_rings.io.observables import ObservablesWriter, read_observables
-from openmm_rings.io.topology import load_topology, ring_bonds, write_topology
+from openmm_rings.io.psf import load_topology, ring_bonds, write_topology
 from openmm_rings.io.trajectory import TrajectoryWriter, truncate_frames
 from openmm_rings.io.trajectory_reader import read_frame_index, read_frames
 

@@ -174,7 +174,7 @@ class RunRecord:
         psf = self.path / TOPOLOGY_FILE
         if not psf.is_file():
             raise FileNotFoundError(f"{self.path} holds neither {CHECKPOINT_FILE} nor {psf.name}")
-        from openmm_rings.io.topology import load_topology
+        from openmm_rings.io.psf import load_topology
 
         residues = load_topology(psf).residues
         return np.array([residue.n_atoms for residue in residues], dtype=np.int64)

@@ -2,8 +2,7 @@
 
 import numpy as np
 
-from openmm_rings.analysis import contact_numbers, load_bearing, ring_contacts
-from openmm_rings.analysis.branches import JAMMING_PRESSURE
+from openmm_rings.analysis import JAMMING_PRESSURE, contact_numbers, load_bearing, ring_contacts
 from openmm_rings.results import RunDirectory
 from openmm_rings.results.tables.jamming import jamming_contact_table
 

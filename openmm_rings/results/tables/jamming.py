@@ -11,8 +11,7 @@ step needs a frame; without one the row has ``frame = -1`` and no counts.
 
 import numpy as np
 
-from openmm_rings.analysis import contact_numbers, load_bearing, ring_contacts
-from openmm_rings.analysis.branches import JAMMING_PRESSURE
+from openmm_rings.analysis import JAMMING_PRESSURE, contact_numbers, load_bearing, ring_contacts
 
 from ._table import Table
 

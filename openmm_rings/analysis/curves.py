@@ -1,4 +1,4 @@
-"""Per-step observables along a run: branches, bulk modulus, jamming, buckling, hysteresis.
+"""Curves along a run (P, Z, chi_a against rho): bulk modulus, jamming, buckling, hysteresis.
 
 A run is a sequence of quasistatic steps with density rho (monomers / L^2) and
 observables such as the pressure P (reduced units). A branch is a stretch of steps of
