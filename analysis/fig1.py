@@ -8,13 +8,7 @@ rho_J marked), then B(rho), <a>(rho) and chi_a(rho) of all runs (rho_b dashed).
 
 import sys
 
-from openmm_rings.results.figures import figure_compression
-from openmm_rings.results.scripts import figure_main
-
-
-def draw(analyses, args):
-    return figure_compression(analyses)
-
+from openmm_rings.results.scripts import figure_script
 
 if __name__ == "__main__":
-    sys.exit(figure_main("fig1", draw, __doc__))
+    sys.exit(figure_script("fig1", __doc__))

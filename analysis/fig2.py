@@ -10,20 +10,7 @@ last visits of rho_t and <cos dtheta> against cycle.
 
 import sys
 
-from openmm_rings.results.figures import figure_cycles
-from openmm_rings.results.run_analysis import RunAnalysis
-from openmm_rings.results.scripts import figure_main
-
-OPTIONS = (
-    (("--compare",), {"metavar": "RUN_DIR", "nargs": "+", "default": (),
-                      "help": "runs whose N_def is drawn beside the main run's"}),
-)  # fmt: skip
-
-
-def draw(analyses, args):
-    others = [RunAnalysis(run, densities=args.density, grid=args.grid) for run in args.compare]
-    return figure_cycles(analyses[0], others=others)
-
+from openmm_rings.results.scripts import figure_script
 
 if __name__ == "__main__":
-    sys.exit(figure_main("fig2", draw, __doc__, options=OPTIONS, at_most=1))
+    sys.exit(figure_script("fig2", __doc__))

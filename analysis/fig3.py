@@ -10,15 +10,7 @@ against cycle, the configuration at rho_t coloured by coordination, rods over th
 
 import sys
 
-from openmm_rings.results.figures import figure_stroboscopic
-from openmm_rings.results.scripts import figure_main
-
-OPTIONS = ((("--last",), {"type": int, "default": 50, "help": "visits of rho_t in the rods (50)"}),)
-
-
-def draw(analyses, args):
-    return figure_stroboscopic(analyses, last=args.last)
-
+from openmm_rings.results.scripts import figure_script
 
 if __name__ == "__main__":
-    sys.exit(figure_main("fig3", draw, __doc__, options=OPTIONS))
+    sys.exit(figure_script("fig3", __doc__))

@@ -12,13 +12,7 @@ with more frames than N.
 
 import sys
 
-from openmm_rings.results.figures import figure_memory
-from openmm_rings.results.scripts import figure_main
-
-
-def draw(analyses, args):
-    return figure_memory(analyses)
-
+from openmm_rings.results.scripts import figure_script
 
 if __name__ == "__main__":
-    sys.exit(figure_main("fig4", draw, __doc__, max_frames=0))
+    sys.exit(figure_script("fig4", __doc__))

@@ -9,19 +9,7 @@ the monomer pressure difference dP_m at the frame densities, and D2min maps forw
 
 import sys
 
-from openmm_rings.results.figures import figure_hysteresis
-from openmm_rings.results.scripts import figure_main
-
-OPTIONS = (
-    (("--delta-rho",), {"type": float, "default": None,
-                        "help": "drho of the D2min maps (default: the frame density "
-                                "nearest 1 %% below rho_t)"}),
-)  # fmt: skip
-
-
-def draw(analyses, args):
-    return figure_hysteresis(analyses, delta_rho=args.delta_rho)
-
+from openmm_rings.results.scripts import figure_script
 
 if __name__ == "__main__":
-    sys.exit(figure_main("fig5", draw, __doc__, options=OPTIONS))
+    sys.exit(figure_script("fig5", __doc__))

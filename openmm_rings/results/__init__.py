@@ -31,6 +31,7 @@ _EXPORTS = {
     "MEMORY_COLUMNS": "tables.memory",
     "memory_table": "tables.memory",
     "TABLES": "tables",
+    "FIGURES": "figures",
     "Leg": "legs",
     "RunDirectory": "rundir",
     "RunAnalysis": "run_analysis",

@@ -1,6 +1,7 @@
 """The command line shared by the per-figure scripts ``analysis/fig1.py`` ... ``fig5.py``.
 
-Each script names its figure function; :func:`figure_main` parses
+Each script names its figure in the registry (:func:`figure_script`), which passes the
+figure module's ``draw`` and options to :func:`figure_main`; :func:`figure_main` parses
 ``RUN_DIR ... [--out DIR] [--density RHO ...] [--grid G]`` plus the figure's own
 options, analyses the runs and saves ``figN.png`` into ``--out``.
 """
@@ -55,6 +56,31 @@ def figure_parser(name, description, at_most=None):
         help="legend labels of the runs (default: protocol names)",
     )
     return parser
+
+
+def figure_script(name, description, argv=None):
+    """Run the script of a registered figure (:data:`.figures.FIGURES`); its exit code.
+
+    Parameters
+    ----------
+    name : str
+        ``fig1`` ... ``fig5``.
+    description : str
+        The script's help text (its docstring).
+    argv : list of str, optional
+    """
+    from .figures import FIGURES
+
+    module = FIGURES[name]
+    return figure_main(
+        name,
+        module.draw,
+        description,
+        argv,
+        options=getattr(module, "OPTIONS", ()),
+        at_most=getattr(module, "AT_MOST", None),
+        max_frames=getattr(module, "MAX_FRAMES", MAX_SERIES_FRAMES),
+    )
 
 
 def figure_main(
