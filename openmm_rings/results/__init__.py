@@ -9,8 +9,9 @@
   frames that the frame-level tables compare;
 - :mod:`.run_analysis`: :class:`RunAnalysis` and :func:`analyze` (``openmm-rings
   analyze``);
-- :mod:`.plots`, :mod:`.panels`, :mod:`.maps`, :mod:`.figures`: drawing primitives,
-  curve panels, configuration panels and the paper's Figs. 1-5;
+- :mod:`.plots`, :mod:`.panels`, :mod:`.maps`: drawing primitives, curve panels and
+  configuration panels; :mod:`.figures`: one module per paper figure (Figs. 1-5) and
+  the registry :data:`~.figures.FIGURES` of them;
 - :mod:`.snapshots`: frame snapshots and movies (``openmm-rings render``);
 - :mod:`.commands`, :mod:`.options`, :mod:`.scripts`: the subcommands and the
   per-figure scripts of ``analysis/``.
