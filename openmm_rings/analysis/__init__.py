@@ -9,33 +9,31 @@ properties; a property read before ``compute`` raises :class:`NotComputedError`.
 Modules: :mod:`.shape` (gyration tensor, asphericity, areas), :mod:`.contacts`
 (contact network, Z), :mod:`.voronoi` (monomer Voronoi, defects), :mod:`.strobe`
 (frame-to-frame comparisons), :mod:`.nonaffine` (D2min),
-:mod:`.branches` (per-step curves: B, rho_J, rho_b, hysteresis,
+:mod:`.curves` (per-step curves: B, rho_J, rho_b, hysteresis,
 branch differences), :mod:`.stress`
 (monomer pressure).
 """
 
 from ._common import NotComputedError
-from .branches import (
-    COMPRESSION,
-    DECOMPRESSION,
-    JAMMING_PRESSURE,
-    Branch,
-    branch_difference,
-    buckling_density,
-    bulk_modulus,
-    hysteresis,
-    jamming_density,
-    loop_area,
-    split_branches,
-    unjamming_density,
-    z_at_jamming,
-)
 from .contacts import (
     WCA_CUTOFF,
     contact_numbers,
     load_bearing,
     mean_contact_number,
     ring_contacts,
+)
+from .curves import (
+    COMPRESSION,
+    DECOMPRESSION,
+    JAMMING_PRESSURE,
+    branch_difference,
+    buckling_density,
+    bulk_modulus,
+    hysteresis,
+    jamming_density,
+    loop_area,
+    unjamming_density,
+    z_at_jamming,
 )
 from .nonaffine import d2min
 from .shape import (
@@ -67,7 +65,6 @@ __all__ = [
     "DEFECT_COLORS",
     "JAMMING_PRESSURE",
     "WCA_CUTOFF",
-    "Branch",
     "GridVoronoi",
     "MonomerVoronoi",
     "NotComputedError",
@@ -99,7 +96,6 @@ __all__ = [
     "ring_areas",
     "ring_centers",
     "ring_contacts",
-    "split_branches",
     "unjamming_density",
     "unwrap_rings",
     "z_at_jamming",

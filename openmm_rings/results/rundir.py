@@ -6,12 +6,13 @@ a subset of the steps, each carrying its ``step``) and the rings (``checkpoint.n
 A frame is joined to its observables row by its step, which gives it a leg, a
 direction and a cycle.
 
-Legs are the schedule's legs as :func:`openmm_rings.results.branches.branches` cuts
+Legs are the schedule's legs as :func:`openmm_rings.results.legs.branches` cuts
 them: the rows of one leg, with the state the leg starts from prepended, so that a
 turning point (the last row of a leg) is also the first sample of the next leg. A
 frame belongs to the leg of its own row only, so every frame is in exactly one leg.
 
-A run is read as of its last checkpoint: rows and frames written after it (by a run that
+A run is read as of its last checkpoint (through :class:`openmm_rings.io.rundir.RunRecord`,
+the one reader of run directories): rows and frames written after it (by a run that
 is still going, or was killed) are left out, as a resume would cut them, so a running run
 can be analysed while it runs.
 
@@ -20,70 +21,23 @@ L_j = L_0 alpha^j, so |ln(rho / rho_target)| <= |ln alpha| picks at most one ste
 of a leg (rho ~ L^-2 moves by 2 |ln alpha| per step in log scale).
 """
 
-import json
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from functools import cached_property
-from pathlib import Path
 
 import numpy as np
-import yaml
 
 from openmm_rings.errors import ParameterError
-from openmm_rings.io import load_checkpoint, read_frames, read_observables
-from openmm_rings.io.layout import (
-    CHECKPOINT_FILE,
-    OBSERVABLES_FILE,
-    PROTOCOL_FILE,
-    STATUS_FILE,
-    TOPOLOGY_FILE,
-    TRAJECTORY_FILE,
-)
+from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE
+from openmm_rings.io.rundir import RunRecord
+from openmm_rings.protocol.schema import default
 
-from .branches import branches
+from .legs import Leg, branches, cluster_densities
 
 _CACHED_FRAMES = 8
 
 
-@dataclass(frozen=True)
-class Leg:
-    """One leg of a run.
-
-    Attributes
-    ----------
-    number : int
-        The ``leg`` column (global leg counter).
-    cycle : int
-        The ``cycle`` column of the leg's rows.
-    direction : int
-        +1 compression, -1 decompression.
-    rows : ndarray of int
-        Observables rows of the leg with its starting state prepended (the previous
-        leg's last row, or row 0 for the first leg).
-    complete : bool
-        Whether the leg has ended: another leg follows it, or the run is done. The
-        last leg of a run still in progress is not complete, and its last row is not
-        a turning point.
-    """
-
-    number: int
-    cycle: int
-    direction: int
-    rows: np.ndarray
-    complete: bool = True
-
-    @property
-    def turning_row(self):
-        """The leg's last row: the turning point it ends on."""
-        return int(self.rows[-1])
-
-    @property
-    def own_rows(self):
-        """The leg's own rows, without the prepended starting state."""
-        return self.rows[1:]
-
-
-class RunDirectory:
-    """A run directory, read lazily.
+class RunDirectory(RunRecord):
+    """A run directory, read lazily through :class:`openmm_rings.io.rundir.RunRecord`.
 
     Parameters
     ----------
@@ -98,7 +52,7 @@ class RunDirectory:
     """
 
     def __init__(self, path):
-        self.path = Path(path)
+        super().__init__(path)
         if not self.path.is_dir():
             raise ParameterError("RUN_DIR", f"{self.path} is not a directory")
         if not (self.path / OBSERVABLES_FILE).is_file():
@@ -117,75 +71,17 @@ class RunDirectory:
         """A label for the run: the protocol name, else the directory name."""
         return self.protocol.get("name") or self.path.name
 
-    # --- the records -------------------------------------------------------------
-
-    @cached_property
-    def protocol(self):
-        """The resolved protocol (dict); empty when ``protocol.yaml`` is missing."""
-        path = self.path / PROTOCOL_FILE
-        return yaml.safe_load(path.read_text()) if path.is_file() else {}
-
-    @cached_property
-    def status(self):
-        """The contents of ``status.json`` (dict); empty when missing."""
-        path = self.path / STATUS_FILE
-        return json.loads(path.read_text()) if path.is_file() else {}
-
-    @cached_property
-    def observables(self):
-        """Columns of ``observables.csv``: dict of (n_rows,) arrays, ``step`` order.
-
-        Only the rows the checkpoint counts: a run that is still going (or was killed)
-        may have written rows past its last checkpoint, which a resume cuts away.
-        """
-        return read_observables(self.path / OBSERVABLES_FILE, self._counted.get("rows"))
-
-    @cached_property
-    def _checkpoint_record(self):
-        """(arrays, metadata) of ``checkpoint.npz``, or (None, {}) without one."""
-        path = self.path / CHECKPOINT_FILE
-        return load_checkpoint(path) if path.is_file() else (None, {})
-
-    @property
-    def _counted(self):
-        """``rows`` and ``frames`` the checkpoint counts (empty without a checkpoint)."""
-        meta = self._checkpoint_record[1]
-        return {key: meta[key] for key in ("rows", "frames") if key in meta}
-
     @property
     def n_rows(self):
         """Rows of the observables table (the initial state and every step)."""
         return len(self.observables["step"])
 
     @property
-    def _checkpoint(self):
-        return self._checkpoint_record[0]
-
-    @cached_property
-    def ring_sizes(self):
-        """(n_rings,) monomers per ring, from the checkpoint, else from the topology.
-
-        Raises
-        ------
-        FileNotFoundError
-            When the directory holds neither file.
-        """
-        if self._checkpoint is not None:
-            return np.asarray(self._checkpoint["ring_sizes"], dtype=np.int64)
-        psf = self.path / TOPOLOGY_FILE
-        if not psf.is_file():
-            raise FileNotFoundError(f"{self.path} holds neither {CHECKPOINT_FILE} nor {psf.name}")
-        from openmm_rings.io import load_topology
-
-        residues = load_topology(psf).residues
-        return np.array([residue.n_atoms for residue in residues], dtype=np.int64)
-
-    @property
     def ring_K(self):
         """(n_rings,) bending stiffness per ring, or None without a checkpoint."""
-        if self._checkpoint is None:
+        if self.checkpoint is None:
             return None
-        return np.asarray(self._checkpoint["ring_K"], dtype=np.float64)
+        return np.asarray(self.checkpoint["ring_K"], dtype=np.float64)
 
     @cached_property
     def ring_index(self):
@@ -255,13 +151,14 @@ class RunDirectory:
 
     @cached_property
     def alpha(self):
-        """Compression factor per step: the protocol's ``step.alpha``, else estimated."""
+        """Compression factor per step: the protocol's ``step.alpha``, else estimated from
+        the rows, else the schema's default."""
         alpha = self.protocol.get("step", {}).get("alpha")
         if alpha is not None:
             return float(alpha)
         steps = np.abs(np.diff(np.log(self.observables["L"])))
         steps = steps[steps > 0]
-        return float(np.exp(-np.median(steps))) if steps.size else 0.9995
+        return float(np.exp(-np.median(steps))) if steps.size else default("step.alpha")
 
     @property
     def density_tolerance(self):
@@ -291,16 +188,11 @@ class RunDirectory:
             for leg in self.legs
             if leg.direction == direction and leg.complete
         ]
-        groups = _cluster(ends, self.density_tolerance)
+        groups = cluster_densities(ends, self.density_tolerance)
         groups.sort(key=lambda g: (-len(g), -direction * g[0]))
         return [g[0] for g in groups]
 
     # --- frames ------------------------------------------------------------------
-
-    @property
-    def has_trajectory(self):
-        """Whether ``trajectory.nc`` exists."""
-        return (self.path / TRAJECTORY_FILE).is_file()
 
     @cached_property
     def frames(self):
@@ -317,13 +209,7 @@ class RunDirectory:
             empty = {key: np.zeros(0, dtype=np.int64) for key in keys}
             empty["turning"] = np.zeros(0, dtype=bool)
             return empty
-        import netCDF4
-
-        counted = slice(self._counted.get("frames"))
-        with netCDF4.Dataset(self.path / TRAJECTORY_FILE) as dataset:
-            dataset.set_auto_mask(False)
-            steps = np.asarray(dataset.variables["step"][counted], dtype=np.int64)
-            box = np.asarray(dataset.variables["box_length"][counted], dtype=np.float64)
+        steps, box, _ = self.frame_index
         table_steps = self.observables["step"]
         where = np.clip(np.searchsorted(table_steps, steps), 0, len(table_steps) - 1)
         rows = np.where(table_steps[where] == steps, where, -1)
@@ -361,15 +247,10 @@ class RunDirectory:
             raise IndexError(f"{self.path}: no frame {frame} joined to the observables")
         return int(position)
 
-    @cached_property
+    @property
     def has_precise_positions(self):
         """Whether the trajectory stores exact float64 ``positions``."""
-        if not self.has_trajectory:
-            return False
-        import netCDF4
-
-        with netCDF4.Dataset(self.path / TRAJECTORY_FILE) as dataset:
-            return "positions" in dataset.variables
+        return self.frame_index[2]
 
     def positions(self, frame):
         """(N, 3) float64 monomer positions of a frame (reduced units).
@@ -378,7 +259,7 @@ class RunDirectory:
         ``coordinates`` converted to float64.
         """
         if frame not in self._positions:
-            data = read_frames(self.path / TRAJECTORY_FILE, frames=slice(frame, frame + 1))
+            data = self.read_frames(slice(frame, frame + 1))
             key = "positions" if "positions" in data else "coordinates"
             if len(self._positions) >= _CACHED_FRAMES:
                 self._positions.pop(next(iter(self._positions)))
@@ -485,23 +366,12 @@ class RunDirectory:
         """
         from openmm_rings import Assembly
 
-        if self._checkpoint is None:
+        if self.checkpoint is None:
             raise FileNotFoundError(f"{self.path} holds no {CHECKPOINT_FILE}")
-        checkpoint = self._checkpoint
+        checkpoint = self.checkpoint
         return Assembly.from_arrays(
             checkpoint["ring_sizes"],
             checkpoint["ring_K"],
             float(self.observables["L"][-1]),
             positions=checkpoint["positions"],
         )
-
-
-def _cluster(values, tolerance):
-    """Group values whose ln differ by at most ``tolerance``; each group sorted."""
-    groups = []
-    for value in sorted(values):
-        if groups and abs(np.log(value / groups[-1][-1])) <= tolerance:
-            groups[-1].append(value)
-        else:
-            groups.append([value])
-    return groups
