@@ -4,7 +4,7 @@ The line search uses directional derivatives only (as LAMMPS ``min_modify line
 quadratic`` does near convergence): from x along d, with g0 = F(x) . d, one trial
 point x + a_t d gives g1 = F(x + a_t d) . d, and the secant (exact for a quadratic)
 puts the minimum at a* = a_t g0 / (g0 - g1). Energies are never compared, so the
-search keeps working where energy rounding stalls L-BFGS (|F| ~ 4e-4, FINDINGS.md).
+search keeps working where energy rounding stalls L-BFGS (|F| ~ 4e-4, README.md).
 
 The next trial step is a*. Taking the trial point itself when it already meets a
 strong Wolfe curvature test |g1| <= c2 g0 saves evaluations per iteration but costs

@@ -11,7 +11,7 @@ algebraically from P and |F|^2 instead of being summed:
     |v'|^2 = k |v|^2 + 2 k dt P + dt^2 |F|^2,   v' . F = k P + dt |F|^2
     |v_new|^2 = (1 - a)^2 |v'|^2 + 2 a (1 - a) |v'| (v' . F) / |F| + a^2 |v'|^2
 
-The stiff FENE + WCA bonds bound the timestep (FINDINGS.md): dt_max ~ 0.02 or less
+The stiff FENE + WCA bonds bound the timestep (benchmarks/RESULTS.md): dt_max ~ 0.02 or less
 (0.03 needs 30 times the iterations). Defaults differ from the paper's in n_delay (5,
 not 20) and alpha_start (0.1, not 0.25): on N = 2048 past jamming they take 24 % fewer
 iterations over eight consecutive steps (benchmarks/RESULTS.md).

@@ -3,7 +3,8 @@
 Kept for comparison; not a default. Its line search compares energies, and at
 |F| ~ 4e-4 (N = 2048 past jamming) the best energy drop along a search direction,
 ~|F|^2 / 2H with H ~ 1860, falls below the rounding noise of a total energy ~4.6e4:
-it stalls there whatever the tolerance, and returns without saying so (FINDINGS.md).
+it stalls there whatever the tolerance, and returns without saying so (measured with
+the project's first benchmarks; README.md, "The quasistatic step").
 Its tolerance is applied as |F|_2 <= tol sqrt(N_particles), so the target passed is
 ftol / sqrt(N). It runs on the System's own ``CustomNonbondedForce`` (no Verlet list:
 its steps are not tested against one). On OpenCL through pocl, OpenMM 8.6.1's

@@ -92,7 +92,7 @@ class VerletPairList:
         Extra list radius beyond the cutoff (reduced units).
     exclude : ndarray of int, shape (M, 2), optional
         Pairs whose interaction another force carries (see
-        :func:`openmm_rings.minimize.fused.fuse_bonded_terms`); never listed.
+        :func:`openmm_rings.minimize.fused.fuse_ring_terms`); never listed.
 
     Attributes
     ----------
