@@ -3,7 +3,8 @@
 For each pair of consecutive frames (k - 1, k) of a run directory (a compression leg,
 one frame per step, float64 positions), the start state is frame k - 1 remapped
 affinely into frame k's box (the protocol's own step), and every engine minimizes it
-to |F|_2 < ftol:
+to |F|_2 < ftol (``--alpha A`` instead chains steps of A from one frame, each
+engine starting every step from the default engine's previous result):
 
 - ``default``: the toolkit's default pipeline (FIRE on the platform to the switch norm,
   Newton polish with the exact Hessian, certification), a warm :class:`Minimizer`;
@@ -44,6 +45,10 @@ def parse(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--run", type=Path, required=True, help="run directory")
     parser.add_argument("--steps", default=None, help="first:last step (frame indices)")
+    parser.add_argument("--alpha", type=float, default=None,
+                        help="instead of replaying frames: from frame FIRST - 1, LAST - FIRST"
+                        " + 1 steps of this alpha, each started from the default engine's"
+                        " previous result")
     parser.add_argument("--platform", default=None)
     parser.add_argument("--switch", type=float, default=None, help="switch norm (default: "
                         "the engine's)")
@@ -96,10 +101,14 @@ def main(argv=None):
         minimizer.minimize(positions[0], lengths[0])
     setup = time.perf_counter() - t0
     rows = []
+    previous, old = positions[first - 1], float(lengths[first - 1])
     for k in range(first, last + 1):
-        old, new = float(lengths[k - 1]), float(lengths[k])
-        start = np.zeros_like(positions[k - 1])
-        start[:, :2] = wrap(positions[k - 1][:, :2] * (new / old), new)
+        if args.alpha is None:
+            previous, old, new = positions[k - 1], float(lengths[k - 1]), float(lengths[k])
+        else:
+            new = old * args.alpha
+        start = np.zeros_like(previous)
+        start[:, :2] = wrap(previous[:, :2] * (new / old), new)
         results = {}
         for name, minimizer in engines.items():
             minimizer.restart()
@@ -119,6 +128,7 @@ def main(argv=None):
                                           "lambda_min": float("nan"), "converged": None}
             lmp.close()
         base = assembly.evaluate(results["default"]["x"], new).energy
+        previous, old = results["default"]["x"], new
         for name, res in results.items():
             x = res.pop("x")
             ev = assembly.evaluate(x, new)
@@ -132,7 +142,8 @@ def main(argv=None):
             rows.append(row)
             print(_line(row), flush=True)
     report = {"machine": machine(), "run": str(args.run), "setup_s": setup,
-              "n_monomers": assembly.n_monomers, "alpha": protocol["step"]["alpha"],
+              "n_monomers": assembly.n_monomers,
+              "alpha": args.alpha or protocol["step"]["alpha"], "replayed": args.alpha is None,
               "switch": engines["default"].switch, "rows": rows}
     print(_summary(rows))
     if args.out:
