@@ -79,9 +79,9 @@ def main(argv=None):
         ensure_library_path()
     from openmm_rings.geometry import wrap
     from openmm_rings.io.layout import TRAJECTORY_FILE
-    from openmm_rings.io.trajectory import read_frames
+    from openmm_rings.io.trajectory_reader import read_frames
     from openmm_rings.minimize import Minimizer
-    from openmm_rings.protocol.runner import build_assembly, load_protocol
+    from openmm_rings.protocol.prepare import build_assembly, load_protocol
 
     protocol = load_protocol(args.run / "protocol.yaml")
     assembly = build_assembly(protocol)
