@@ -1,4 +1,7 @@
-"""The ring model's constants and the single-bond mechanics derived from them."""
+"""The ring model's constants and the single-bond mechanics derived from them.
+
+The formulas live in :mod:`openmm_rings.potential`; here they are evaluated on one bond.
+"""
 
 from dataclasses import asdict, dataclass
 
@@ -6,6 +9,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from openmm_rings import forcefield
+from openmm_rings.potential import fene, wca
 
 WCA_CUTOFF_FACTOR = 2.0 ** (1.0 / 6.0)
 
@@ -55,31 +59,23 @@ class ModelConstants:
 
     def bond_energy(self, r):
         """FENE plus WCA energy of one bonded pair at distance ``r`` (array-like)."""
-        r = np.asarray(r, dtype=float)
-        x = (r / self.bond_r_max) ** 2
-        fene = -self.epsilon * self.fene_k * self.fene_r_max**2 * np.log1p(-x)
-        return fene + self.wca_energy(r)
+        q = np.asarray(r, dtype=float) ** 2
+        return fene.phi(q, self)[0] + wca.phi(q, self)[0]
 
     def bond_force(self, r):
         """Radial force ``-dU/dr`` of one bonded pair (FENE plus WCA) at distance ``r``."""
         r = np.asarray(r, dtype=float)
-        x = (r / self.bond_r_max) ** 2
-        fene = -2.0 * self.epsilon * self.fene_k * r / (self.sigma**2 * (1.0 - x))
-        return fene + self.wca_force(r)
+        q = r**2
+        return -2.0 * r * (fene.phi(q, self)[1] + wca.phi(q, self)[1])
 
     def wca_energy(self, r):
         """Shifted WCA energy at distance ``r`` (zero beyond the cutoff)."""
-        r = np.asarray(r, dtype=float)
-        s6 = (self.sigma / r) ** 6
-        return np.where(
-            r < self.wca_cutoff, 4.0 * self.epsilon * (s6 * s6 - s6) + self.epsilon, 0.0
-        )
+        return wca.phi(np.asarray(r, dtype=float) ** 2, self)[0]
 
     def wca_force(self, r):
         """Radial WCA force ``-dU/dr`` at distance ``r`` (zero beyond the cutoff)."""
         r = np.asarray(r, dtype=float)
-        s6 = (self.sigma / r) ** 6
-        return np.where(r < self.wca_cutoff, 24.0 * self.epsilon * (2.0 * s6 * s6 - s6) / r, 0.0)
+        return -2.0 * r * wca.phi(r**2, self)[1]
 
     def equilibrium_bond_length(self):
         """Bond length where the FENE and WCA forces of a bonded pair balance (~0.97).
