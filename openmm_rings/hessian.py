@@ -18,6 +18,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from openmm_rings import reference
+from openmm_rings.analysis import unwrap_rings
 from openmm_rings.geometry import minimum_image, wrap
 
 
@@ -173,21 +174,37 @@ def zero_modes(topology, constants, positions, box_length, matrix=None, toleranc
 
 
 def _unwrapped_clusters(topology, constants, xy, box_length):
-    """Coordinates with every cluster made whole: each monomer at minimum image from the
-    one it was reached from, walking bonds and contacts breadth first. Shape (N, 2)."""
+    """Coordinates with every cluster made whole, shape (N, 2).
+
+    Rings are made whole bond by bond (:func:`openmm_rings.analysis.unwrap_rings`); then
+    each ring is shifted by whole box lengths so that one contact with the ring it was
+    reached from (breadth first over the ring contact graph) is at minimum image.
+    """
+    whole = unwrap_rings(xy, topology.ring_index, box_length)
     pairs, _ = reference.pair_terms(xy, box_length, constants)
-    links = np.vstack([topology.bonds, pairs])
-    n = topology.n_monomers
-    graph = sp.coo_matrix((np.ones(len(links)), (links[:, 0], links[:, 1])), shape=(n, n))
+    ring = topology.ring_index
+    pairs = pairs[ring[pairs[:, 0]] != ring[pairs[:, 1]]]
+    n = topology.n_rings
+    if len(pairs) == 0:
+        return whole
+    a, b = ring[pairs[:, 0]], ring[pairs[:, 1]]
+    link = {}  # (ring, ring) -> one monomer pair of theirs in contact
+    columns = (a.tolist(), b.tolist(), pairs[:, 0].tolist(), pairs[:, 1].tolist())
+    for ra, rb, i, j in zip(*columns, strict=True):
+        link.setdefault((ra, rb), (i, j))
+        link.setdefault((rb, ra), (j, i))
+    graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
     graph = (graph + graph.T).tocsr()
-    whole = xy.copy()
     seen = np.zeros(n, dtype=bool)
+    offsets, sizes = topology.ring_offsets, topology.ring_sizes
     for root in range(n):
         if seen[root]:
             continue
         order, parent = breadth_first_order(graph, root, directed=False)
         seen[order] = True
-        for node in order[1:]:
-            up = parent[node]
-            whole[node] = whole[up] + minimum_image(xy[node] - xy[up], box_length)
+        for k in order[1:].tolist():
+            i, j = link[(int(parent[k]), k)]
+            target = whole[i] + minimum_image(xy[j] - xy[i], box_length)
+            members = slice(offsets[k], offsets[k] + sizes[k])
+            whole[members] += np.round((target - whole[j]) / box_length) * box_length
     return whole
