@@ -89,6 +89,10 @@ def _validate(args):
 def _run(args):
     from openmm_rings.protocol import Run, fork
 
+    # From here on SIGTERM (a batch scheduler's time limit) and SIGINT (Ctrl-C) raise
+    # KeyboardInterrupt naming the signal: the run writes status.json = failed with it.
+    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGINT, _interrupt)
     if args.at_step is not None and args.source is None:
         raise ParameterError("--at-step", "needs --from RUN_DIR")
     if args.source is not None:
@@ -100,7 +104,6 @@ def _run(args):
         )
     else:
         run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)
-    signal.signal(signal.SIGTERM, _interrupt)
     if run.complete:
         print(f"{args.out}: run already complete, nothing to do")
         return 0

@@ -250,26 +250,49 @@ class Run:
             ) from None
 
     def _execute(self, progress):
+        # Whatever ends the process early (an exception, or the KeyboardInterrupt that
+        # Ctrl-C and the CLI's SIGTERM handler raise), at whatever stage (building the
+        # minimizer, equilibration, restoring, a step), leaves status.json saying
+        # "failed" and why; a resumed run says "running" from its first moment.
         progress = progress if progress is not None else Progress(self.total_steps)
-        minimizer = Minimizer(
-            self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
-        )
-        self.platform = minimizer.platform_name
-        if (self.directory / CHECKPOINT_FILE).exists():
-            state = self._restore()
-        else:
-            state = self._begin(minimizer)
+        state = None
         try:
+            minimizer = Minimizer(
+                self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
+            )
+            self.platform = minimizer.platform_name
+            if (self.directory / CHECKPOINT_FILE).exists():
+                state = self._restore()
+                self._write_status(state["cursor"], state["unconverged"], "running")
+            else:
+                state = self._begin(minimizer)
             self._walk(state, minimizer, progress)
         except BaseException as err:
-            error = f"{type(err).__name__}: {err}"
-            self._write_status(state["cursor"], state["unconverged"], "failed", error=error)
+            self._write_failure(state, err)
             raise
         finally:
-            state["observables"].close()
-            state["trajectory"].close()
+            if state is not None:
+                state["observables"].close()
+                state["trajectory"].close()
             progress.close()
         return self._write_status(state["cursor"], state["unconverged"], "done")
+
+    def _write_failure(self, state, err):
+        """``status.json`` = failed, with the reason, at the last step taken (or stored)."""
+        error = f"{type(err).__name__}: {err}" if str(err) else type(err).__name__
+        if isinstance(err, KeyboardInterrupt):
+            error = f"interrupted by {err}" if str(err) else "interrupted (KeyboardInterrupt)"
+        if state is not None:
+            cursor, unconverged = state["cursor"], state["unconverged"]
+        else:
+            cursor, unconverged = self.schedule.start(), 0
+            try:
+                meta = io.load_checkpoint(self.directory / CHECKPOINT_FILE)[1]
+                cursor, unconverged = Cursor(**meta["cursor"]), meta["unconverged"]
+            except Exception:  # no checkpoint yet (or an unreadable one): step 0
+                pass
+        if (self.directory / PROTOCOL_FILE).exists():  # else nothing of the run exists yet
+            self._write_status(cursor, unconverged, "failed", error=error)
 
     def _walk(self, state, minimizer, progress):
         step = self.protocol["step"]

@@ -73,7 +73,9 @@ def test_pressure_is_tiny_before_jamming_and_rises_after(finished_run):
     assert np.all(np.diff(obs["P"][onset : np.flatnonzero(first)[-1] + 1]) > 0)
 
 
-@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+@pytest.mark.parametrize(
+    "signum", [signal.SIGKILL, signal.SIGTERM, signal.SIGINT], ids=["SIGKILL", "SIGTERM", "SIGINT"]
+)
 def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finished_run, signum):
     out = tmp_path / "killed"
     command = [
@@ -97,11 +99,14 @@ def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finish
     killed_rows = table.read_text().count("\n") - 1
     assert 0 < killed_rows < 54
     status = json.loads((out / "status.json").read_text())
-    if signum == signal.SIGTERM:
-        # A batch scheduler's SIGTERM: exit 130, the status says why, the message says how on.
+    if signum != signal.SIGKILL:
+        # A batch scheduler's SIGTERM, or Ctrl-C: exit 130, the status says why and at
+        # which step, the message says how to go on.
+        name = signal.Signals(signum).name
         assert process.returncode == 130
-        assert status["status"] == "failed" and "SIGTERM" in status["error"]
-        assert "interrupted by SIGTERM" in stderr and "--resume" in stderr
+        assert status["status"] == "failed" and status["error"] == f"interrupted by {name}"
+        assert killed_rows - 1 <= status["steps"] <= killed_rows + 1
+        assert f"interrupted by {name}" in stderr and "--resume" in stderr
     else:
         assert process.returncode == -signal.SIGKILL and status["status"] == "running"
     assert subprocess.run(command + ["--resume"], stderr=subprocess.DEVNULL).returncode == 0

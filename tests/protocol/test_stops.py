@@ -1,0 +1,98 @@
+"""status.json tells the truth after every kind of stop, at every stage of a run."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from openmm_rings.cli import main
+from openmm_rings.io import read_observables
+
+
+def _status(directory):
+    return json.loads((directory / "status.json").read_text())
+
+
+def _command(protocol, out):
+    return [sys.executable, "-m", "openmm_rings.cli", "run", str(protocol), "--out", str(out)]
+
+
+def test_sigterm_during_equilibration_says_failed_and_resume_finishes(tiny_protocol, tmp_path):
+    slow = tmp_path / "slow_start.yaml"
+    slow.write_text(
+        tiny_protocol.read_text()
+        .replace("equilibration_time: 1.0", "equilibration_time: 60.0")
+        .replace("  - repeat: 2\n    legs: [{to: 0.5}, {to: 0.6}]\n", "")
+    )
+    out = tmp_path / "run"
+    process = subprocess.Popen(_command(slow, out), stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not (out / "topology.psf").exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    os.kill(process.pid, signal.SIGTERM)
+    _, stderr = process.communicate()
+    assert process.returncode == 130, stderr
+    assert not (out / "observables.csv").exists()  # it was stopped while equilibrating
+    status = _status(out)
+    assert status["status"] == "failed" and status["error"] == "interrupted by SIGTERM"
+    assert status["steps"] == 0
+    assert subprocess.run(_command(slow, out) + ["--resume"], capture_output=True).returncode == 0
+    assert _status(out)["status"] == "done"
+
+
+def test_an_exception_mid_run_says_failed_with_its_reason(tiny_protocol, tmp_path, monkeypatch):
+    import openmm_rings.protocol.runner as runner
+
+    step = runner.quasistatic_step
+    calls = []
+
+    def failing(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 10:
+            raise RuntimeError("the device went away")
+        return step(*args, **kwargs)
+
+    out = tmp_path / "run"
+    with monkeypatch.context() as patch:
+        patch.setattr(runner, "quasistatic_step", failing)
+        with pytest.raises(RuntimeError, match="device went away"):
+            main(["run", str(tiny_protocol), "--out", str(out)])
+    status = _status(out)
+    assert status["status"] == "failed"
+    assert status["error"] == "RuntimeError: the device went away"
+    assert status["steps"] == 9
+
+    seen = []
+
+    def watching(*args, **kwargs):
+        if not seen:
+            seen.append(_status(out)["status"])
+        return step(*args, **kwargs)
+
+    # A resumed run says "running" from its start, not the failure it resumes.
+    with monkeypatch.context() as patch:
+        patch.setattr(runner, "quasistatic_step", watching)
+        assert main(["run", str(tiny_protocol), "--out", str(out), "--resume"]) == 0
+    assert seen == ["running"]
+    assert _status(out)["status"] == "done"
+    assert read_observables(out / "observables.csv")["step"][-1] == 53
+
+
+def test_a_failure_before_the_run_begins_writes_no_status(tiny_protocol, tmp_path, monkeypatch):
+    import openmm_rings.protocol.runner as runner
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no platform")
+
+    out = tmp_path / "run"
+    monkeypatch.setattr(runner, "Minimizer", broken)
+    with pytest.raises(RuntimeError):
+        main(["run", str(tiny_protocol), "--out", str(out)])
+    # Nothing of the run exists, so nothing claims it: a plain rerun may start it.
+    assert not (out / "status.json").exists()
+    monkeypatch.undo()
+    assert main(["run", str(tiny_protocol), "--out", str(out)]) == 0
