@@ -1,6 +1,8 @@
 """Files of a run directory: trajectory, topology, observables table, checkpoints.
 
 - ``trajectory.nc``: :class:`TrajectoryWriter`, :func:`read_frames` (AMBER NetCDF);
+- ``trajectory.gsd``: :class:`GsdWriter`, :func:`read_gsd_frames` (GSD, bonds, reduced
+  units, for OVITO); :class:`FrameWriters` feeds one frame to both trajectory files;
 - ``topology.psf``: :func:`write_topology`, :func:`load_topology` (PSF EXT, mdtraj);
 - ``observables.csv``: :class:`ObservablesWriter`, :func:`read_observables`;
 - ``checkpoint.npz``: :func:`save_checkpoint`, :func:`load_checkpoint` (float64,
@@ -9,17 +11,21 @@
 :mod:`.layout` names the files; :func:`run_lock` keeps a second process out of a run.
 
 Every writer that a resumed run reopens can be cut back to what a checkpoint counted:
-:meth:`TrajectoryWriter.resume` and :meth:`ObservablesWriter.resume`.
+:meth:`TrajectoryWriter.resume`, :meth:`GsdWriter.resume` and :meth:`ObservablesWriter.resume`.
 """
 
 from openmm_rings.io.atomic import atomic_write_text
 from openmm_rings.io.checkpoint import load_checkpoint, save_checkpoint
+from openmm_rings.io.frames import FrameWriters
+from openmm_rings.io.gsd import GsdWriter, read_gsd_frames
 from openmm_rings.io.lock import RunLocked, is_locked, run_lock
 from openmm_rings.io.observables import ObservablesWriter, read_observables
 from openmm_rings.io.topology import load_topology, ring_bonds, write_topology
 from openmm_rings.io.trajectory import TrajectoryWriter, read_frames, truncate_frames
 
 __all__ = [
+    "FrameWriters",
+    "GsdWriter",
     "ObservablesWriter",
     "RunLocked",
     "TrajectoryWriter",
@@ -28,6 +34,7 @@ __all__ = [
     "load_checkpoint",
     "load_topology",
     "read_frames",
+    "read_gsd_frames",
     "read_observables",
     "ring_bonds",
     "run_lock",

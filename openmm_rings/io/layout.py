@@ -3,6 +3,7 @@
 PROTOCOL_FILE = "protocol.yaml"
 TOPOLOGY_FILE = "topology.psf"
 TRAJECTORY_FILE = "trajectory.nc"
+GSD_FILE = "trajectory.gsd"
 OBSERVABLES_FILE = "observables.csv"
 CHECKPOINT_FILE = "checkpoint.npz"
 STATUS_FILE = "status.json"

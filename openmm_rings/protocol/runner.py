@@ -5,6 +5,7 @@ A run directory holds::
     protocol.yaml     the resolved protocol (defaults filled in, seed fixed)
     topology.psf      rings as residues, with every bond (mdtraj, VMD)
     trajectory.nc     AMBER NetCDF frames with density, step, cycle, pressure per frame
+    trajectory.gsd    the same frames with bonds, in reduced units, for OVITO (io.gsd)
     observables.csv   one row per quasistatic step (columns in observe.COLUMNS)
     checkpoint.npz    double-precision state and schedule cursor, written atomically
     status.json       running / done / failed, with counts of steps and unconverged steps
@@ -31,6 +32,7 @@ from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
     FORK_FILE,
+    GSD_FILE,
     LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
@@ -334,7 +336,8 @@ class Run:
         Returns
         -------
         observables : openmm_rings.io.ObservablesWriter
-        trajectory : openmm_rings.io.TrajectoryWriter
+        trajectory : openmm_rings.io.FrameWriters
+            trajectory.nc and trajectory.gsd, fed the same frames.
         """
         self._write_description()
         return self._open_tables()
@@ -355,7 +358,8 @@ class Run:
             title=self.protocol["name"],
             precise=self.protocol["output"]["precise_frames"],
         )
-        return observables, trajectory
+        viewer = io.GsdWriter(self.directory / GSD_FILE, self.assembly.ring_sizes)
+        return observables, io.FrameWriters(trajectory, viewer)
 
     def _begin(self, minimizer):
         # The tables are created only once the initial state exists, so that a run
@@ -406,10 +410,17 @@ class Run:
             "observables": io.ObservablesWriter.resume(
                 self.directory / OBSERVABLES_FILE, COLUMNS, meta["rows"]
             ),
-            "trajectory": io.TrajectoryWriter.resume(
-                self.directory / TRAJECTORY_FILE, meta["frames"]
-            ),
+            "trajectory": self._resume_frames(meta["frames"]),
         }
+
+    def _resume_frames(self, n_frames):
+        writers = [io.TrajectoryWriter.resume(self.directory / TRAJECTORY_FILE, n_frames)]
+        # A run begun before trajectory.gsd existed goes on without one.
+        if (self.directory / GSD_FILE).exists():
+            writers.append(
+                io.GsdWriter.resume(self.directory / GSD_FILE, n_frames, self.assembly.ring_sizes)
+            )
+        return io.FrameWriters(*writers)
 
     def _row(self, cursor, leg, direction, result):
         row = {"step": cursor.step, "cycle": cursor.cycle, "leg": leg, "direction": direction}

@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from openmm_rings.cli import main
-from openmm_rings.io import is_locked, read_frames, read_observables, run_lock
+from openmm_rings.io import is_locked, read_frames, read_gsd_frames, read_observables, run_lock
 from openmm_rings.protocol import Run, load_protocol
 from openmm_rings.protocol.observe import COLUMNS
 
@@ -60,6 +60,26 @@ def test_trajectory_opens_with_mdtraj_and_matches_observables(finished_run):
     np.testing.assert_allclose(traj.unitcell_lengths[:, 0], obs["L"][steps], rtol=1e-6)
     np.testing.assert_allclose(traj.xyz, frames["positions"], atol=1e-5 * obs["L"].max())
     assert np.all(frames["positions"][:, :, 2] == 0.0)
+
+
+def test_viewer_trajectory_holds_the_netcdf_frames_with_bonds(finished_run):
+    """trajectory.gsd: the frames of trajectory.nc, in reduced units, with every bond."""
+    gsd = read_gsd_frames(finished_run / "trajectory.gsd")
+    frames = read_frames(finished_run / "trajectory.nc")
+    np.testing.assert_array_equal(gsd["timestep"], frames["step"])
+    np.testing.assert_array_equal(gsd["box_length"], frames["box_length"])
+    np.testing.assert_array_equal(gsd["density"], frames["density"])
+    L = frames["box_length"][:, None, None]
+    d = gsd["positions"][:, :, :2] + L / 2 - frames["positions"][:, :, :2]
+    d -= L * np.round(d / L)
+    assert np.abs(d).max() < 1e-5 * L.max()
+    assert np.all(gsd["positions"][:, :, 2] == 0.0)
+    ovito_io = pytest.importorskip("ovito.io")
+    pipeline = ovito_io.import_file(str(finished_run / "trajectory.gsd"))
+    assert pipeline.num_frames == len(frames["step"])
+    last = pipeline.compute(pipeline.num_frames - 1)
+    assert last.particles.bonds.count == 48
+    assert last.cell[0, 0] == pytest.approx(frames["box_length"][-1], rel=1e-6)
 
 
 def test_pressure_is_tiny_before_jamming_and_rises_after(finished_run):
@@ -118,6 +138,10 @@ def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finish
     assert set(a) == set(b)
     for key in a:
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+    a, b = (read_gsd_frames(d / "trajectory.gsd") for d in (out, finished_run))
+    assert set(a) == set(b)
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=f"trajectory.gsd {key}")
 
 
 def test_resume_of_a_finished_run_does_nothing(finished_run, tiny_protocol, capsys):
