@@ -22,7 +22,7 @@ def _demo(args):
     assembly = Assembly.generate(
         args.system, n_rings=args.n_rings, mean_monomers=args.mean_monomers, seed=args.seed
     )
-    platform_name = select_platform(args.platform)[0].getName()
+    platform_name = select_platform(args.platform, assembly.n_monomers)[0].getName()
     numpy_result = assembly.evaluate()
     openmm_result = assembly.evaluate_openmm(platform_name=platform_name)
     n = assembly.n_monomers
@@ -59,11 +59,19 @@ def _validate(args):
         raw = None  # load_protocol reports it, naming the file
     if isinstance(raw, dict) and "axes" in raw:
         sweep = load_sweep(args.protocol)
-        steps = [Run(run.protocol, directory=".").total_steps for run in sweep.runs]
+        runs = [Run(run.protocol, directory=".") for run in sweep.runs]
         print(
             f"{args.protocol}: valid sweep {sweep.name!r}. {len(sweep.runs)} runs over "
-            f"{', '.join(sweep.axes)}, at most {sum(steps)} steps in all."
+            f"{', '.join(sweep.axes)}, at most {sum(r.total_steps for r in runs)} steps in all:"
         )
+        for spec, run in zip(sweep.runs, runs, strict=True):
+            first = run.schedule.leg_plan(run.assembly.box_length)[0]
+            direction = "compresses" if first["direction"] == 1 else "DECOMPRESSES"
+            print(
+                f"  {spec.name}: {run.assembly.n_monomers} monomers, rho_0 = "
+                f"{run.assembly.density:.5f}, at most {run.total_steps} steps; the first "
+                f"leg {direction} to {first['rho_to']:.5g}"
+            )
         return 0
     if args.at_step is not None and args.source is None:
         raise ParameterError("--at-step", "needs --from RUN_DIR")
@@ -71,8 +79,10 @@ def _validate(args):
     assembly = run.assembly
     print(
         f"{args.protocol}: valid. {assembly.topology.n_rings} rings, {assembly.n_monomers} "
-        f"monomers, rho_0 = {assembly.density:.5f}, at most {run.total_steps} steps."
+        f"monomers, rho_0 = {assembly.density:.5f}, at most {run.total_steps} steps:"
     )
+    for line in _schedule_lines(run):
+        print(line)
     if args.source is not None:
         plan = plan_fork(args.protocol, args.source, at_step=args.at_step)
         shared, counted = max(plan.labels), len(plan.rows["step"]) - 1
@@ -86,6 +96,42 @@ def _validate(args):
     return 0
 
 
+def _schedule_lines(run):
+    """One line per schedule item: each leg's direction, densities and step count."""
+    plan = run.schedule.leg_plan(run.assembly.box_length)
+    word = {1: "compress", -1: "decompress"}
+    lines = []
+    for k, item in enumerate(run.schedule.items):
+        legs = [leg for leg in plan if leg["item"] == k]
+        first = [leg for leg in legs if leg["repetition"] == 0]
+        second = [leg for leg in legs if leg["repetition"] == 1]
+
+        def walk(of):
+            return ", ".join(
+                f"{word[leg['direction']]} {leg['rho_from']:.5g} -> {leg['rho_to']:.5g} "
+                f"in {leg['steps']} steps"
+                for leg in of
+            )
+
+        text = walk(first)
+        if second and [g["direction"] for g in second] != [g["direction"] for g in first]:
+            text += f"; then each time: {walk(second)}"
+        label = f"schedule[{k}]"
+        if "repeat" in item:
+            label += f" (repeat {item['repeat']})"
+        elif "until" in item:
+            label += f" (until a limit cycle, at most {item['until']['max_cycles']} cycles)"
+        if len(first) < len(legs):
+            text += f"; {sum(leg['steps'] for leg in legs)} steps in all"
+        lines.append(f"  {label}: {text}")
+    if plan and plan[0]["direction"] == -1:
+        lines.append(
+            f"  note: the first leg decompresses (its target {plan[0]['rho_to']:.5g} lies "
+            f"below rho_0 = {plan[0]['rho_from']:.5g})"
+        )
+    return lines
+
+
 def _run(args):
     from openmm_rings.protocol import Run, fork
 
@@ -97,6 +143,7 @@ def _run(args):
         raise ParameterError("--at-step", "needs --from RUN_DIR")
     if args.source is not None:
         run = fork(args.protocol, args.out, args.source, args.at_step, platform=args.platform)
+        _report_platform(run)
         origin = run.forked_from
         print(
             f"{args.out}: forked from {args.source} at step {origin['step']}; "
@@ -104,15 +151,49 @@ def _run(args):
         )
     else:
         run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)
+        _report_platform(run)
     if run.complete:
         print(f"{args.out}: run already complete, nothing to do")
         return 0
+    if args.resume:
+        _report_resume(run, args.out)
     status = run.execute()
     print(
         f"{args.out}: {status['status']}, {status['steps']} steps, "
         f"{status['unconverged_steps']} not converged"
     )
     return 0 if status["unconverged_steps"] == 0 else 3
+
+
+def _report_resume(run, out):
+    """Print the step a resumed run continues from (its last checkpoint)."""
+    from openmm_rings.io import load_checkpoint, read_observables
+    from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE
+
+    checkpoint = run.directory / CHECKPOINT_FILE
+    if not checkpoint.exists():
+        print(f"{out}: no checkpoint yet (stopped before step 0 was written): starting afresh")
+        return
+    step = load_checkpoint(checkpoint)[1]["cursor"]["step"]
+    try:
+        rows = read_observables(run.directory / OBSERVABLES_FILE)["step"]
+        written = int(rows[-1]) if len(rows) else step
+    except (OSError, ValueError):  # a table cut mid-row: the resume truncates it anyway
+        written = step
+    redone = f", redoing steps {step + 1}-{written}" if written > step else ""
+    print(
+        f"{out}: resuming from step {step} of {run.total_steps} (the last checkpoint"
+        f"{redone}); {run.total_steps - step} steps or fewer to go",
+        flush=True,
+    )
+
+
+def _report_platform(run):
+    """Print the platform the run will use (its first line), or raise if it is absent."""
+    from openmm_rings.platform import platform_report, select_platform
+
+    select_platform(run.platform, run.assembly.n_monomers)  # ParameterError if absent
+    print(platform_report(run.platform, run.assembly.n_monomers), flush=True)
 
 
 def _sweep(args):

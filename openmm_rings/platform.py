@@ -2,8 +2,34 @@
 
 Platform choice follows FINDINGS.md: the CPU platform evaluates WCA forces in single
 precision and can neither reach nor verify |F| < 1e-7, so automatic choice takes the
-fastest *double-precision* platform present: CUDA, then OpenCL (``Precision=double``),
-then Reference. CPU is used only when asked for by name.
+fastest *double-precision* platform present for the system's size: CUDA; else OpenCL
+(``Precision=double``) from :data:`OPENCL_FROM` monomers up; else Reference. CPU is
+used only when asked for by name. :func:`platform_report` is the line a run prints
+first: the platform, why, and, where a faster one is missing, how much slower this
+one is and the command that installs the faster one.
+
+Measured with ``benchmarks/bench_platforms.py`` (2-core KVM Xeon, Debian 12, OpenMM
+8.6.1, pocl 3.1; 2026-12-15; the machine shared, 1-min load 2-6; see
+benchmarks/RESULTS.md), FIRE on a warm Minimizer, per iteration / per pair-list
+rebuild (a ``Context.reinitialize``):
+
+=========  ================  =====================  =======================
+N          Reference         OpenCL, pocl basic     OpenCL, pocl pthread
+=========  ================  =====================  =======================
+512        0.20 ms / 0.16 s  0.08 ms / 0.29 s       0.12 ms / 0.30 s
+2,048      0.80 ms / 0.16 s  0.23 ms / 0.30 s       0.26 ms / 0.29 s
+10,240     8.3 ms / 0.34 s   3.1 ms / 0.61 s        1.6 ms / 0.68 s
+=========  ================  =====================  =======================
+
+(The 10,240 row was taken at load 6, the others at load 2: compare within a row.)
+OpenCL is 2.4x (512), 3.4x (2,048) and 5x (10,240) faster per iteration, but each
+pair-list rebuild costs it ~0.15 s more, and the quickstart (512 monomers) rebuilds
+once per ~1,700 iterations: per quasistatic step the two are within ~15 % there
+(1,700 x 0.20 ms + 0.16 s = 0.50 s against 1,700 x 0.08 ms + 0.29 s = 0.43 s), and
+which is faster flips with load. From ~1,000 monomers OpenCL wins by 2x or more.
+Below :data:`OPENCL_FROM` the toolkit takes Reference: as fast, with no kernel
+compilation (~1 s per context) and no pocl warning. (Both platforms repeat their own
+runs bit for bit: two OpenCL quickstarts gave identical tables and frames.)
 
 OpenMM's OpenCL platform prints a warning about pocl to standard output at every
 Context creation and reinitialization, i.e. at every Verlet-list rebuild: some forty
@@ -25,6 +51,15 @@ from openmm_rings.geometry import minimum_image
 from openmm_rings.system import FORCE_GROUPS
 
 DOUBLE_PRECISION_ORDER = ("CUDA", "OpenCL", "Reference")
+
+OPENCL_FROM = 1_000
+"""Monomers from which automatic choice prefers OpenCL to Reference (module docstring)."""
+
+REFERENCE_SLOWDOWN = ((512, 2.4), (2_048, 3.4), (10_240, 5.0))
+"""(N, Reference time / OpenCL time per FIRE iteration), measured (module docstring)."""
+
+POCL_INSTALL = "apt-get install -y ocl-icd-libopencl1 pocl-opencl-icd"
+"""Debian/Ubuntu packages that give a CPU the double-precision OpenCL platform."""
 
 POCL_BASIC_BELOW = 10_000
 """Below this many particles pocl's single-threaded ``basic`` device is faster than its
@@ -59,9 +94,11 @@ def select_platform(name=None, n_particles=None):
     ----------
     name : str, optional
         ``"CUDA"``, ``"OpenCL"``, ``"Reference"`` or ``"CPU"``. ``None`` takes the
-        first of CUDA, OpenCL, Reference that is present.
+        fastest double-precision platform present for the size (:func:`auto_platform`).
     n_particles : int, optional
-        System size, used to pick pocl's device (:func:`prefer_pocl_device`).
+        System size (monomers): decides between OpenCL and Reference and picks
+        pocl's device (:func:`prefer_pocl_device`). ``None``: the first of CUDA,
+        OpenCL, Reference that is present.
 
     Returns
     -------
@@ -77,7 +114,7 @@ def select_platform(name=None, n_particles=None):
     """
     present = available_platforms()
     if name is None:
-        name = next(p for p in DOUBLE_PRECISION_ORDER if p in present)
+        name = auto_platform(n_particles, present)
     if name not in present:
         raise ParameterError(
             "platform", f"{name!r} is not available; present: {', '.join(present)}"
@@ -86,6 +123,79 @@ def select_platform(name=None, n_particles=None):
         prefer_pocl_device(n_particles)
     properties = {_PRECISION_PROPERTY[name]: "double"} if name in _PRECISION_PROPERTY else {}
     return openmm.Platform.getPlatformByName(name), properties
+
+
+def auto_platform(n_particles=None, present=None):
+    """The platform automatic choice takes for a system of ``n_particles`` monomers.
+
+    CUDA where present; else OpenCL from :data:`OPENCL_FROM` monomers up (or when the
+    size is not given); else Reference.
+    """
+    present = available_platforms() if present is None else present
+    order = list(DOUBLE_PRECISION_ORDER)
+    if n_particles is not None and n_particles < OPENCL_FROM:
+        order.remove("OpenCL")
+    return next(p for p in order if p in present)
+
+
+def reference_slowdown(n_particles):
+    """Reference's time per FIRE iteration over OpenCL's, at the nearest measured size."""
+    sizes = np.array([n for n, _ in REFERENCE_SLOWDOWN])
+    nearest = int(np.argmin(np.abs(np.log(sizes) - np.log(max(n_particles, 1)))))
+    return REFERENCE_SLOWDOWN[nearest]
+
+
+def install_command():
+    """The one command that installs pocl here (``sudo`` unless running as root)."""
+    sudo = "" if hasattr(os, "geteuid") and os.geteuid() == 0 else "sudo "
+    return f"{sudo}{POCL_INSTALL}"
+
+
+def platform_report(name, n_particles, present=None):
+    """The line a run prints first: the platform it uses, why, and what is missing.
+
+    Parameters
+    ----------
+    name : str or None
+        The platform asked for (``None``: automatic choice).
+    n_particles : int
+        Monomers.
+    present : list of str, optional
+        Platforms present (default: :func:`available_platforms`).
+
+    Returns
+    -------
+    str
+        ``platform: NAME (notes; ...)``; for Reference at a size where OpenCL is
+        faster and absent, how much slower it is and the command that installs pocl.
+    """
+    present = available_platforms() if present is None else present
+    chosen = name if name is not None else auto_platform(n_particles, present)
+    notes = ["as asked" if name is not None else f"chosen for {n_particles} monomers"]
+    if chosen == "CPU":
+        notes.append("single precision: it can neither reach nor verify |F| < 1e-7")
+    else:
+        notes.append("double precision")
+    if chosen == "OpenCL":
+        device = os.environ.get("POCL_DEVICES") or (
+            "basic" if n_particles < POCL_BASIC_BELOW else "pthread")
+        notes.append(f"pocl device {device} if the OpenCL is pocl")
+    if chosen == "Reference":
+        if n_particles < OPENCL_FROM and "CUDA" not in present:
+            notes.append("as fast as OpenCL on a CPU at this size")
+        else:
+            size, ratio = reference_slowdown(n_particles)
+            faster = next((p for p in ("CUDA", "OpenCL") if p in present), None)
+            if faster == "OpenCL":
+                notes.append(f"OpenCL, present, is {ratio:g}x faster per FIRE iteration at "
+                             f"{size} monomers on 2 CPU cores")
+            elif faster:
+                notes.append(f"{faster}, present, is faster")
+            else:
+                notes.append(f"no OpenCL found: about {ratio:g}x slower per FIRE iteration "
+                             f"than OpenCL on pocl at {size} monomers (2 CPU cores); to fix, "
+                             f"run: {install_command()}")
+    return f"platform: {chosen} ({'; '.join(notes)})"
 
 
 def create_context(system, integrator=None, platform=None):

@@ -1,6 +1,7 @@
 # Quickstart: a small monodisperse assembly (16 rings of 32 monomers, system M0) compressed
-# from the unjammed state through jamming (rho_J ~ 0.27) into the buckling regime, then two
-# full decompression-compression cycles. A few minutes on 2 cores.
+# from the unjammed state through jamming (rho_J ~ 0.29: 0.293 on the Reference platform,
+# which a 512-monomer run takes by default; 0.284 on OpenCL, 0.287 with seed 2) into the
+# buckling regime, then two full decompression-compression cycles. A few minutes on 2 cores.
 #
 # Run it:      openmm-rings run protocols/quickstart.yaml --out runs/quickstart
 # Analyse it:  openmm-rings analyze runs/quickstart

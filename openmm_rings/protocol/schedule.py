@@ -213,6 +213,41 @@ class Schedule:
             return True
         return False
 
+    def leg_plan(self, box_length):
+        """Every leg as walked from a starting box (``until`` blocks at ``max_cycles``).
+
+        Parameters
+        ----------
+        box_length : float
+            Starting box side (reduced).
+
+        Returns
+        -------
+        list of dict
+            One per leg walked, in order: ``item`` (index into the schedule),
+            ``repetition``, ``leg`` (index in its block), ``rho_from``, ``rho_to``,
+            ``direction`` (+1 compression, -1 decompression) and ``steps``.
+        """
+        plan, length = [], box_length
+        n = self.grid.n_monomers
+        for k, item in enumerate(self.items):
+            repeats = item.get("repeat") or item.get("until", {}).get("max_cycles", 1)
+            for r in range(repeats):
+                for j, leg in enumerate(self.legs_of(item)):
+                    target = self.grid.length_at_density(leg["to"])
+                    start, steps = length, 0
+                    while True:
+                        length, ends = self.grid.next_length(length, target)
+                        steps += 1
+                        if ends:
+                            break
+                    plan.append({
+                        "item": k, "repetition": r, "leg": j, "rho_from": n / start**2,
+                        "rho_to": leg["to"], "direction": 1 if target < start else -1,
+                        "steps": steps,
+                    })
+        return plan
+
     def count_steps(self, box_length):
         """Steps of the whole schedule from a starting box (until blocks at max_cycles).
 

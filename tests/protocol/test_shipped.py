@@ -38,3 +38,10 @@ def test_paper_protocols_minimize_to_the_papers_criterion(path):
     assert step["minimizer"]["method"] == "fire"
     assert step["minimizer"]["fallback"] == "cg"
     assert step["minimizer"]["max_iterations"] >= 400_000
+
+
+def test_the_readme_shows_the_shipped_quickstart():
+    readme = (PROTOCOLS.parent / "README.md").read_text()
+    block = readme.split("\n```yaml\nname: quickstart\n", 1)[1].split("\n```", 1)[0]
+    shown = yaml.safe_load("name: quickstart\n" + block)
+    assert shown == yaml.safe_load((PROTOCOLS / "quickstart.yaml").read_text())
