@@ -180,7 +180,10 @@ def _report_resume(run, out):
         written = int(rows[-1]) if len(rows) else step
     except (OSError, ValueError):  # a table cut mid-row: the resume truncates it anyway
         written = step
-    redone = f", redoing steps {step + 1}-{written}" if written > step else ""
+    redone = ""
+    if written > step:
+        redone = f", redoing step {written}" if written == step + 1 else (
+            f", redoing steps {step + 1}-{written}")
     print(
         f"{out}: resuming from step {step} of {run.total_steps} (the last checkpoint"
         f"{redone}); {run.total_steps - step} steps or fewer to go",

@@ -45,3 +45,47 @@ def test_contexts_on_opencl_warn_at_most_once(capfd, monkeypatch):
         context = create_context(system, platform="OpenCL")
         del context
     assert capfd.readouterr().out.count(POCL_WARNING) <= 1
+
+
+@pytest.mark.parametrize(
+    ("n", "present", "chosen"),
+    [
+        (48, ["Reference", "CPU", "OpenCL"], "Reference"),
+        (999, ["Reference", "CPU", "OpenCL"], "Reference"),
+        (1000, ["Reference", "CPU", "OpenCL"], "OpenCL"),
+        (100_000, ["Reference", "CPU"], "Reference"),
+        (48, ["Reference", "OpenCL", "CUDA"], "CUDA"),
+        (None, ["Reference", "OpenCL"], "OpenCL"),
+    ],
+)
+def test_automatic_choice_follows_the_measured_crossover(n, present, chosen):
+    assert platform.auto_platform(n, present) == chosen
+    assert "CPU" != platform.auto_platform(n, present)  # never single precision unasked
+
+
+def test_the_report_names_the_platform_and_what_a_missing_one_costs(monkeypatch):
+    report = platform.platform_report
+    line = report(None, 512, ["Reference", "CPU", "OpenCL"])
+    assert line.startswith("platform: Reference (chosen for 512 monomers; double precision")
+    line = report(None, 2048, ["Reference", "CPU", "OpenCL"])
+    assert line.startswith("platform: OpenCL (chosen for 2048 monomers")
+    # No OpenCL at a size where it is faster: how much slower, and the one command.
+    monkeypatch.setattr(platform.os, "geteuid", lambda: 1000)
+    line = report(None, 2048, ["Reference", "CPU"])
+    assert "no OpenCL found: about 3.4x slower" in line
+    assert line.endswith("run: sudo apt-get install -y ocl-icd-libopencl1 pocl-opencl-icd)")
+    monkeypatch.setattr(platform.os, "geteuid", lambda: 0)
+    assert report(None, 50_000, ["Reference"]).endswith(
+        f"5x slower per FIRE iteration than OpenCL on pocl at 10240 monomers (2 CPU cores); "
+        f"to fix, run: {platform.POCL_INSTALL})"
+    )
+    line = report("Reference", 2048, ["Reference", "OpenCL"])
+    assert "as asked" in line and "OpenCL, present, is 3.4x faster" in line
+    assert "single precision" in report("CPU", 512, ["Reference", "CPU"])
+
+
+def test_the_quoted_ratios_are_the_documented_ones():
+    doc = platform.__doc__
+    assert "2.4x (512), 3.4x (2,048) and 5x (10,240)" in doc
+    assert [r for _, r in platform.REFERENCE_SLOWDOWN] == [2.4, 3.4, 5.0]
+    assert platform.OPENCL_FROM == 1000 and "From ~1,000 monomers OpenCL wins" in doc
