@@ -9,26 +9,28 @@ first: the platform, why, and, where a faster one is missing, how much slower th
 one is and the command that installs the faster one.
 
 Measured with ``benchmarks/bench_platforms.py`` (2-core KVM Xeon, Debian 12, OpenMM
-8.6.1, pocl 3.1; 2026-12-15; the machine shared, 1-min load 2-6; see
-benchmarks/RESULTS.md), FIRE on a warm Minimizer, per iteration / per pair-list
-rebuild (a ``Context.reinitialize``):
+8.6.1, pocl 3.1; 2026-12-15; the machine shared by four developers, 1-min load 2-6, so
+every run is noisy; benchmarks/RESULTS.md has each run), FIRE on a warm Minimizer, time
+per iteration, Reference over the faster pocl device (``basic`` below 10,000 monomers,
+``pthread`` above), median and range over the runs:
 
-=========  ================  =====================  =======================
-N          Reference         OpenCL, pocl basic     OpenCL, pocl pthread
-=========  ================  =====================  =======================
-512        0.20 ms / 0.16 s  0.08 ms / 0.29 s       0.12 ms / 0.30 s
-2,048      0.80 ms / 0.16 s  0.23 ms / 0.30 s       0.26 ms / 0.29 s
-10,240     8.3 ms / 0.34 s   3.1 ms / 0.61 s        1.6 ms / 0.68 s
-=========  ================  =====================  =======================
+=========  ===================  ================================  =================
+N          Reference / OpenCL   Reference, lowest-load run        runs
+=========  ===================  ================================  =================
+512        2.4x (2.2-2.5)       0.20 ms (OpenCL basic 0.08 ms)    3
+2,048      3.2x (2.5-7.1)       0.80 ms (OpenCL basic 0.23 ms)    4
+10,240     4.4x (2.6-5.2)       4.1 ms (OpenCL pthread 1.6 ms)    3
+=========  ===================  ================================  =================
 
-(The 10,240 row was taken at load 6, the others at load 2: compare within a row.)
-OpenCL is 2.4x (512), 3.4x (2,048) and 5x (10,240) faster per iteration, but each
-pair-list rebuild costs it ~0.15 s more, and the quickstart (512 monomers) rebuilds
-once per ~1,700 iterations: per quasistatic step the two are within ~15 % there
-(1,700 x 0.20 ms + 0.16 s = 0.50 s against 1,700 x 0.08 ms + 0.29 s = 0.43 s), and
-which is faster flips with load. From ~1,000 monomers OpenCL wins by 2x or more.
-Below :data:`OPENCL_FROM` the toolkit takes Reference: as fast, with no kernel
-compilation (~1 s per context) and no pocl warning. (Both platforms repeat their own
+A pair-list rebuild (a ``Context.reinitialize``) costs 0.16-0.39 s on Reference and
+0.29-0.75 s on OpenCL, about twice as much, at every size; the quickstart (512 monomers)
+rebuilds once per ~1,700 iterations. So per quasistatic step the two are within ~15 %
+at 512 (lowest-load run: 1,700 x 0.20 ms + 0.16 s = 0.50 s against 1,700 x 0.08 ms +
+0.29 s = 0.43 s) and which is faster flips with the load; OpenCL wins by ~1.6x at
+1,000 monomers and ~2.2x at 2,048 (same model; a larger system may rebuild more often per
+iteration, which narrows the margin). Below :data:`OPENCL_FROM` the toolkit takes
+Reference: as fast, with a cheaper setup (0.2 s against 0.8 s for OpenCL's kernel
+compilation at 2,048, benchmarks/RESULTS.md) and no pocl warning. (Both platforms repeat their own
 runs bit for bit: two OpenCL quickstarts gave identical tables and frames.)
 
 OpenMM's OpenCL platform prints a warning about pocl to standard output at every
@@ -55,7 +57,7 @@ DOUBLE_PRECISION_ORDER = ("CUDA", "OpenCL", "Reference")
 OPENCL_FROM = 1_000
 """Monomers from which automatic choice prefers OpenCL to Reference (module docstring)."""
 
-REFERENCE_SLOWDOWN = ((512, 2.4), (2_048, 3.4), (10_240, 5.0))
+REFERENCE_SLOWDOWN = ((512, 2.4), (2_048, 3.2), (10_240, 4.4))
 """(N, Reference time / OpenCL time per FIRE iteration), measured (module docstring)."""
 
 POCL_INSTALL = "apt-get install -y ocl-icd-libopencl1 pocl-opencl-icd"

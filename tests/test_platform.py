@@ -72,20 +72,21 @@ def test_the_report_names_the_platform_and_what_a_missing_one_costs(monkeypatch)
     # No OpenCL at a size where it is faster: how much slower, and the one command.
     monkeypatch.setattr(platform.os, "geteuid", lambda: 1000)
     line = report(None, 2048, ["Reference", "CPU"])
-    assert "no OpenCL found: about 3.4x slower" in line
+    assert "no OpenCL found: about 3.2x slower" in line
     assert line.endswith("run: sudo apt-get install -y ocl-icd-libopencl1 pocl-opencl-icd)")
     monkeypatch.setattr(platform.os, "geteuid", lambda: 0)
     assert report(None, 50_000, ["Reference"]).endswith(
-        f"5x slower per FIRE iteration than OpenCL on pocl at 10240 monomers (2 CPU cores); "
+        f"4.4x slower per FIRE iteration than OpenCL on pocl at 10240 monomers (2 CPU cores); "
         f"to fix, run: {platform.POCL_INSTALL})"
     )
     line = report("Reference", 2048, ["Reference", "OpenCL"])
-    assert "as asked" in line and "OpenCL, present, is 3.4x faster" in line
+    assert "as asked" in line and "OpenCL, present, is 3.2x faster" in line
     assert "single precision" in report("CPU", 512, ["Reference", "CPU"])
 
 
 def test_the_quoted_ratios_are_the_documented_ones():
     doc = platform.__doc__
-    assert "2.4x (512), 3.4x (2,048) and 5x (10,240)" in doc
-    assert [r for _, r in platform.REFERENCE_SLOWDOWN] == [2.4, 3.4, 5.0]
-    assert platform.OPENCL_FROM == 1000 and "From ~1,000 monomers OpenCL wins" in doc
+    for (_, ratio), row in zip(platform.REFERENCE_SLOWDOWN, ("512 ", "2,048 ", "10,240 "),
+                               strict=True):
+        assert any(line.startswith(row) and f" {ratio}x " in line for line in doc.splitlines())
+    assert platform.OPENCL_FROM == 1000 and "OpenCL wins by ~1.6x at\n1,000 monomers" in doc
