@@ -5,11 +5,12 @@ The numbers behind :func:`openmm_rings.platform.select_platform`'s crossover. Ea
 ``POCL_DEVICES`` once per process. One measurement: an M0 assembly of rings of 32
 monomers at disk packing 0.68, every coordinate nudged by a Gaussian of 0.02 sigma, a
 warm :class:`openmm_rings.minimize.Minimizer` (Context built, kernels compiled and the
-pair list built by one call before the clock starts), then ``max_iterations`` FIRE
+pair list built by one call before the clock starts), then ``--iterations`` FIRE
 iterations from the nudged state again, timed (pair-list rebuilds counted; none
 expected) and reported per iteration; then one pair-list rebuild (a
 ``Context.reinitialize``), timed alone; each best of ``--repeats``. Rows go to
-``benchmarks/results/platforms.json``.
+``benchmarks/results/platforms.json`` (appended:
+one entry per run).
 
 Usage::
 
@@ -105,9 +106,11 @@ def main(argv=None):
                   f"{1e3 * row['s_per_rebuild']:7.1f} ms/list rebuild "
                   f"(load {row['load_1min']:.2f})", flush=True)
     RESULTS.parent.mkdir(exist_ok=True)
-    RESULTS.write_text(json.dumps({
-        "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "machine": host.processor() or host.machine(),
-        "cpus": os.cpu_count(), "rows": rows}, indent=1))
+    runs = json.loads(RESULTS.read_text())["runs"] if RESULTS.exists() else []
+    runs.append({"date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                 "machine": host.processor() or host.machine(), "cpus": os.cpu_count(),
+                 "rows": rows})
+    RESULTS.write_text(json.dumps({"runs": runs}, indent=1))
     return 0
 
 
