@@ -33,6 +33,12 @@ Reference: as fast, with a cheaper setup (0.2 s against 0.8 s for OpenCL's kerne
 compilation at 2,048, benchmarks/RESULTS.md) and no pocl warning. (Both platforms repeat their own
 runs bit for bit: two OpenCL quickstarts gave identical tables and frames.)
 
+A stray "1 error generated." (a compiler line) was reported on every OpenCL run of
+another machine; here (pocl 3.1-3+deb12u1, OpenMM 8.6.1) no run prints it, with cold or
+warm kernel caches, devices ``basic`` and ``pthread``, 48-10,240 monomers, FIRE, CG,
+no pair list and Langevin equilibration, so its cause could not be found or removed;
+tests/test_platform.py fails, naming the output, wherever it appears.
+
 OpenMM's OpenCL platform prints a warning about pocl to standard output at every
 Context creation and reinitialization, i.e. at every Verlet-list rebuild: some forty
 lines per quasistatic step, through the progress bar. :func:`openmm_quietly` passes

@@ -90,3 +90,36 @@ def test_the_quoted_ratios_are_the_documented_ones():
                                strict=True):
         assert any(line.startswith(row) and f" {ratio}x " in line for line in doc.splitlines())
     assert platform.OPENCL_FROM == 1000 and "OpenCL wins by ~1.6x at\n1,000 monomers" in doc
+
+
+@pytest.mark.skipif("OpenCL" not in available_platforms(), reason="no OpenCL platform")
+def test_opencl_contexts_print_no_compiler_errors(tmp_path):
+    """No stray "N error(s) generated." from the OpenCL compiler, on a cold kernel cache.
+
+    Reported once (issue 19) on another machine; not reproduced with pocl 3.1: this
+    guards the FIRE and CG kernels, a pair-list rebuild and the Langevin equilibration.
+    """
+    import subprocess
+    import sys
+    import textwrap
+
+    script = textwrap.dedent("""
+        from openmm_rings import Assembly
+        from openmm_rings.dynamics import equilibrate
+        from openmm_rings.minimize import Minimizer
+        asm = Assembly.generate("M0", n_rings=4, mean_monomers=12, density=0.3, seed=1)
+        x = equilibrate(asm, asm.positions, asm.box_length, 0.5, platform_name="OpenCL")
+        for method in ("fire", "cg"):
+            m = Minimizer(asm, method=method, platform="OpenCL", max_iterations=200)
+            m.minimize(x, asm.box_length)
+            m.restart()
+            m.minimize(x, asm.box_length)
+        print("done")
+    """)
+    env = {**os.environ, "POCL_CACHE_DIR": str(tmp_path / "kcache")}
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          env=env, timeout=300)
+    assert done.returncode == 0, done.stderr
+    output = done.stdout + done.stderr
+    assert "done" in done.stdout
+    assert "generated." not in output and "error:" not in output, output
