@@ -232,6 +232,15 @@ def _status(args):
     bad = 0
     for directory in map(Path, args.runs):
         if not (directory / OBSERVABLES_FILE).is_file():
+            if (directory / STATUS_FILE).is_file() and (directory / PROTOCOL_FILE).is_file():
+                # Stopped before its first step was written (while equilibrating).
+                status = json.loads((directory / STATUS_FILE).read_text())
+                print(
+                    f"{directory}: {run_status(directory)} before step 0 "
+                    f"({status.get('error', 'no steps yet')}); resume: openmm-rings run "
+                    f"{directory / PROTOCOL_FILE} --out {directory} --resume"
+                )
+                continue
             print(f"{directory}: not a run directory (no {OBSERVABLES_FILE})", file=sys.stderr)
             bad += 1
             continue

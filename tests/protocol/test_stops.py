@@ -21,7 +21,9 @@ def _command(protocol, out):
     return [sys.executable, "-m", "openmm_rings.cli", "run", str(protocol), "--out", str(out)]
 
 
-def test_sigterm_during_equilibration_says_failed_and_resume_finishes(tiny_protocol, tmp_path):
+def test_sigterm_during_equilibration_says_failed_and_resume_finishes(
+    tiny_protocol, tmp_path, capsys
+):
     slow = tmp_path / "slow_start.yaml"
     slow.write_text(
         tiny_protocol.read_text()
@@ -40,6 +42,11 @@ def test_sigterm_during_equilibration_says_failed_and_resume_finishes(tiny_proto
     status = _status(out)
     assert status["status"] == "failed" and status["error"] == "interrupted by SIGTERM"
     assert status["steps"] == 0
+    assert main(["status", str(out)]) == 0
+    assert (
+        f"{out}: failed before step 0 (interrupted by SIGTERM); resume: openmm-rings run "
+        f"{out}/protocol.yaml --out {out} --resume"
+    ) in capsys.readouterr().out
     assert subprocess.run(_command(slow, out) + ["--resume"], capture_output=True).returncode == 0
     assert _status(out)["status"] == "done"
 
