@@ -19,6 +19,7 @@ both to the checkpoint and continues, so its outputs equal an uninterrupted run'
 
 import hashlib
 import json
+import threading
 import time
 from pathlib import Path
 
@@ -50,6 +51,9 @@ from openmm_rings.protocol.schema import resolve
 from openmm_rings.protocol.step import quasistatic_step
 
 FRAME_VARIABLES = ("density", "step", "cycle", "pressure")
+
+_STATUS_LOCK = threading.RLock()
+"""Held while status.json is written (by the run, or by :meth:`Run.record_stop`)."""
 
 _SYSTEM_FIELDS = {
     "n_rings",
@@ -258,32 +262,53 @@ class Run:
         # "failed" and why; a resumed run says "running" from its first moment.
         progress = progress if progress is not None else Progress(self.total_steps)
         state = None
+        self._running = True
         try:
             minimizer = Minimizer(
                 self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
             )
             self.platform = minimizer.platform_name
             if (self.directory / CHECKPOINT_FILE).exists():
-                state = self._restore()
+                state = self._state = self._restore()
                 self._write_status(state["cursor"], state["unconverged"], "running")
             else:
-                state = self._begin(minimizer)
+                state = self._state = self._begin(minimizer)
             self._walk(state, minimizer, progress)
         except BaseException as err:
-            self._write_failure(state, err)
+            error = f"{type(err).__name__}: {err}" if str(err) else type(err).__name__
+            if isinstance(err, KeyboardInterrupt):
+                error = f"interrupted by {err}" if str(err) else "interrupted (KeyboardInterrupt)"
+            self._write_failure(state, error)
             raise
         finally:
+            with _STATUS_LOCK:
+                self._running = False
+            self._state = None
             if state is not None:
                 state["observables"].close()
                 state["trajectory"].close()
             progress.close()
         return self._write_status(state["cursor"], state["unconverged"], "done")
 
-    def _write_failure(self, state, err):
+    _running = False
+    _state = None
+
+    def record_stop(self, reason):
+        """Write ``status.json`` = failed with ``reason`` now, from any thread.
+
+        For a signal that arrives while the main thread is inside one long OpenMM call
+        (a whole FIRE minimization is one ``step``, minutes on a large jammed system):
+        Python runs the signal's handler only when that call returns, and a batch
+        scheduler's SIGKILL may come first. The CLI calls this from a thread woken by
+        the signal itself (:func:`signal.set_wakeup_fd`); when the main thread gets to
+        the handler, :meth:`execute` writes the status again at the step it stopped at.
+        """
+        with _STATUS_LOCK:
+            if self._running:
+                self._write_failure(self._state, reason)
+
+    def _write_failure(self, state, error):
         """``status.json`` = failed, with the reason, at the last step taken (or stored)."""
-        error = f"{type(err).__name__}: {err}" if str(err) else type(err).__name__
-        if isinstance(err, KeyboardInterrupt):
-            error = f"interrupted by {err}" if str(err) else "interrupted (KeyboardInterrupt)"
         if state is not None:
             cursor, unconverged = state["cursor"], state["unconverged"]
         else:
@@ -520,5 +545,6 @@ class Run:
         }
         if error:
             summary["error"] = error
-        io.atomic_write_text(self.directory / STATUS_FILE, json.dumps(summary, indent=2))
+        with _STATUS_LOCK:
+            io.atomic_write_text(self.directory / STATUS_FILE, json.dumps(summary, indent=2))
         return summary

@@ -103,3 +103,32 @@ def test_a_failure_before_the_run_begins_writes_no_status(tiny_protocol, tmp_pat
     assert not (out / "status.json").exists()
     monkeypatch.undo()
     assert main(["run", str(tiny_protocol), "--out", str(out)]) == 0
+
+
+def test_sigterm_inside_a_long_openmm_call_is_recorded_before_a_sigkill(tiny_protocol, tmp_path):
+    """A scheduler's SIGTERM, then SIGKILL after a grace period shorter than one call.
+
+    The first minimization here is one OpenMM call of ~1e5 FIRE iterations (ftol out of
+    reach), so Python's own handler cannot run before the SIGKILL; status.json must
+    say failed all the same (written by the CLI's wakeup-fd thread).
+    """
+    long = tmp_path / "long.yaml"
+    long.write_text(
+        tiny_protocol.read_text().replace(
+            "platform: Reference}",
+            "platform: Reference, ftol: 1.0e-14, minimizer: {max_iterations: 300000}}",
+        )
+    )
+    out = tmp_path / "run"
+    process = subprocess.Popen(_command(long, out), stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not (out / "topology.psf").exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    time.sleep(1.5)  # equilibration (200 Langevin steps) done: inside the minimization
+    os.kill(process.pid, signal.SIGTERM)
+    time.sleep(1.5)  # the grace period
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    assert process.returncode == -signal.SIGKILL  # it was still inside the call
+    status = _status(out)
+    assert status["status"] == "failed" and status["error"] == "interrupted by SIGTERM"
