@@ -378,7 +378,7 @@ def build_parser():
         "--platform",
         default=None,
         help="OpenMM platform (default: the protocol's, else the fastest "
-        "double-precision platform present)",
+        "double-precision platform present for the system's size; named on the first line)",
     )
     run.set_defaults(handler=_run)
 
