@@ -8,8 +8,11 @@ limit): the run directory's ``status.json`` then says ``failed`` with the reason
 """
 
 import argparse
+import contextlib
 import signal
+import socket
 import sys
+import threading
 from pathlib import Path
 
 from openmm_rings.errors import ParameterError
@@ -22,7 +25,7 @@ def _demo(args):
     assembly = Assembly.generate(
         args.system, n_rings=args.n_rings, mean_monomers=args.mean_monomers, seed=args.seed
     )
-    platform_name = select_platform(args.platform)[0].getName()
+    platform_name = select_platform(args.platform, assembly.n_monomers)[0].getName()
     numpy_result = assembly.evaluate()
     openmm_result = assembly.evaluate_openmm(platform_name=platform_name)
     n = assembly.n_monomers
@@ -59,11 +62,19 @@ def _validate(args):
         raw = None  # load_protocol reports it, naming the file
     if isinstance(raw, dict) and "axes" in raw:
         sweep = load_sweep(args.protocol)
-        steps = [Run(run.protocol, directory=".").total_steps for run in sweep.runs]
+        runs = [Run(run.protocol, directory=".") for run in sweep.runs]
         print(
             f"{args.protocol}: valid sweep {sweep.name!r}. {len(sweep.runs)} runs over "
-            f"{', '.join(sweep.axes)}, at most {sum(steps)} steps in all."
+            f"{', '.join(sweep.axes)}, at most {sum(r.total_steps for r in runs)} steps in all:"
         )
+        for spec, run in zip(sweep.runs, runs, strict=True):
+            first = run.schedule.leg_plan(run.assembly.box_length)[0]
+            direction = "compresses" if first["direction"] == 1 else "DECOMPRESSES"
+            print(
+                f"  {spec.name}: {run.assembly.n_monomers} monomers, rho_0 = "
+                f"{run.assembly.density:.5f}, at most {run.total_steps} steps; the first "
+                f"leg {direction} to {first['rho_to']:.5g}"
+            )
         return 0
     if args.at_step is not None and args.source is None:
         raise ParameterError("--at-step", "needs --from RUN_DIR")
@@ -71,8 +82,10 @@ def _validate(args):
     assembly = run.assembly
     print(
         f"{args.protocol}: valid. {assembly.topology.n_rings} rings, {assembly.n_monomers} "
-        f"monomers, rho_0 = {assembly.density:.5f}, at most {run.total_steps} steps."
+        f"monomers, rho_0 = {assembly.density:.5f}, at most {run.total_steps} steps:"
     )
+    for line in _schedule_lines(run):
+        print(line)
     if args.source is not None:
         plan = plan_fork(args.protocol, args.source, at_step=args.at_step)
         shared, counted = max(plan.labels), len(plan.rows["step"]) - 1
@@ -86,13 +99,54 @@ def _validate(args):
     return 0
 
 
+def _schedule_lines(run):
+    """One line per schedule item: each leg's direction, densities and step count."""
+    plan = run.schedule.leg_plan(run.assembly.box_length)
+    word = {1: "compress", -1: "decompress"}
+    lines = []
+    for k, item in enumerate(run.schedule.items):
+        legs = [leg for leg in plan if leg["item"] == k]
+        first = [leg for leg in legs if leg["repetition"] == 0]
+        second = [leg for leg in legs if leg["repetition"] == 1]
+
+        def walk(of):
+            return ", ".join(
+                f"{word[leg['direction']]} {leg['rho_from']:.5g} -> {leg['rho_to']:.5g} "
+                f"in {leg['steps']} steps"
+                for leg in of
+            )
+
+        text = walk(first)
+        if second and [g["direction"] for g in second] != [g["direction"] for g in first]:
+            text += f"; then each time: {walk(second)}"
+        label = f"schedule[{k}]"
+        if "repeat" in item:
+            label += f" (repeat {item['repeat']})"
+        elif "until" in item:
+            label += f" (until a limit cycle, at most {item['until']['max_cycles']} cycles)"
+        if len(first) < len(legs):
+            text += f"; {sum(leg['steps'] for leg in legs)} steps in all"
+        lines.append(f"  {label}: {text}")
+    if plan and plan[0]["direction"] == -1:
+        lines.append(
+            f"  note: the first leg decompresses (its target {plan[0]['rho_to']:.5g} lies "
+            f"below rho_0 = {plan[0]['rho_from']:.5g})"
+        )
+    return lines
+
+
 def _run(args):
     from openmm_rings.protocol import Run, fork
 
+    # From here on SIGTERM (a batch scheduler's time limit) and SIGINT (Ctrl-C) raise
+    # KeyboardInterrupt naming the signal: the run writes status.json = failed with it.
+    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGINT, _interrupt)
     if args.at_step is not None and args.source is None:
         raise ParameterError("--at-step", "needs --from RUN_DIR")
     if args.source is not None:
         run = fork(args.protocol, args.out, args.source, args.at_step, platform=args.platform)
+        _report_platform(run)
         origin = run.forked_from
         print(
             f"{args.out}: forked from {args.source} at step {origin['step']}; "
@@ -100,16 +154,53 @@ def _run(args):
         )
     else:
         run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)
-    signal.signal(signal.SIGTERM, _interrupt)
+        _report_platform(run)
     if run.complete:
         print(f"{args.out}: run already complete, nothing to do")
         return 0
-    status = run.execute()
+    if args.resume:
+        _report_resume(run, args.out)
+    with _stop_notices(run):
+        status = run.execute()
     print(
         f"{args.out}: {status['status']}, {status['steps']} steps, "
         f"{status['unconverged_steps']} not converged"
     )
     return 0 if status["unconverged_steps"] == 0 else 3
+
+
+def _report_resume(run, out):
+    """Print the step a resumed run continues from (its last checkpoint)."""
+    from openmm_rings.io import load_checkpoint, read_observables
+    from openmm_rings.io.layout import CHECKPOINT_FILE, OBSERVABLES_FILE
+
+    checkpoint = run.directory / CHECKPOINT_FILE
+    if not checkpoint.exists():
+        print(f"{out}: no checkpoint yet (stopped before step 0 was written): starting afresh")
+        return
+    step = load_checkpoint(checkpoint)[1]["cursor"]["step"]
+    try:
+        rows = read_observables(run.directory / OBSERVABLES_FILE)["step"]
+        written = int(rows[-1]) if len(rows) else step
+    except (OSError, ValueError):  # a table cut mid-row: the resume truncates it anyway
+        written = step
+    redone = ""
+    if written > step:
+        redone = f", redoing step {written}" if written == step + 1 else (
+            f", redoing steps {step + 1}-{written}")
+    print(
+        f"{out}: resuming from step {step} of {run.total_steps} (the last checkpoint"
+        f"{redone}); {run.total_steps - step} steps or fewer to go",
+        flush=True,
+    )
+
+
+def _report_platform(run):
+    """Print the platform the run will use (its first line), or raise if it is absent."""
+    from openmm_rings.platform import platform_report, select_platform
+
+    select_platform(run.platform, run.assembly.n_monomers)  # ParameterError if absent
+    print(platform_report(run.platform, run.assembly.n_monomers), flush=True)
 
 
 def _sweep(args):
@@ -136,13 +227,22 @@ def _sweep(args):
 
 
 def _status(args):
-    from openmm_rings.io.layout import OBSERVABLES_FILE, PROTOCOL_FILE
-    from openmm_rings.io.rundir import RunRecord
+    from openmm_rings.io.layout import OBSERVABLES_FILE, PROTOCOL_FILE, STATUS_FILE
+    from openmm_rings.io.rundir import RunRecord, run_status
 
     bad = 0
     for directory in map(Path, args.runs):
         record = RunRecord(directory)
         if not record.has_observables:
+            if (directory / STATUS_FILE).is_file() and (directory / PROTOCOL_FILE).is_file():
+                # Stopped before its first step was written (while equilibrating).
+                status = record.status
+                print(
+                    f"{directory}: {run_status(directory)} before step 0 "
+                    f"({status.get('error', 'no steps yet')}); resume: openmm-rings run "
+                    f"{directory / PROTOCOL_FILE} --out {directory} --resume"
+                )
+                continue
             print(f"{directory}: not a run directory (no {OBSERVABLES_FILE})", file=sys.stderr)
             bad += 1
             continue
@@ -179,6 +279,47 @@ def _analyze(args):
         print(f"{path}: {len(rows)} groups of runs (means and spread over seeds)")
         return 0
     return analyze_run(args)
+
+
+@contextlib.contextmanager
+def _stop_notices(run):
+    """Write status.json = failed the moment SIGTERM or SIGINT arrives.
+
+    Python runs a signal's handler only between bytecodes of the main thread, so not
+    while it is inside one long OpenMM call, which releases the GIL. The C-level
+    handler still writes the signal number to the wakeup socket at once; a thread
+    waiting on it records the stop (:meth:`Run.record_stop`) before a scheduler's
+    SIGKILL can follow, and the main thread's KeyboardInterrupt then ends the run.
+    """
+    reader, writer = socket.socketpair()
+    writer.setblocking(False)
+    previous = signal.set_wakeup_fd(writer.fileno(), warn_on_full_buffer=False)
+
+    def watch():
+        while True:
+            try:
+                data = reader.recv(16)
+            except OSError:
+                return
+            if not data:
+                return
+            names = [signal.Signals(b).name for b in data if b in _STOP_SIGNALS]
+            if names:
+                run.record_stop(f"interrupted by {names[0]}")
+
+    watcher = threading.Thread(target=watch, name="stop-notices", daemon=True)
+    watcher.start()
+    try:
+        yield
+    finally:
+        signal.set_wakeup_fd(previous)
+        writer.close()
+        reader.shutdown(socket.SHUT_RDWR)
+        watcher.join(timeout=5)
+        reader.close()
+
+
+_STOP_SIGNALS = {signal.SIGTERM, signal.SIGINT}
 
 
 def _interrupt(signum, frame):
@@ -243,7 +384,7 @@ def build_parser():
         "--platform",
         default=None,
         help="OpenMM platform (default: the protocol's, else the fastest "
-        "double-precision platform present)",
+        "double-precision platform present for the system's size; named on the first line)",
     )
     run.set_defaults(handler=_run)
 

@@ -5,6 +5,7 @@ A run directory holds::
     protocol.yaml     the resolved protocol (defaults filled in, seed fixed)
     topology.psf      rings as residues, with every bond (mdtraj, VMD)
     trajectory.nc     AMBER NetCDF frames with density, step, cycle, pressure per frame
+    trajectory.gsd    the same frames with bonds, in reduced units, for OVITO (io.gsd)
     observables.csv   one row per quasistatic step (columns in observe.COLUMNS)
     checkpoint.npz    double-precision state and schedule cursor, written atomically
     status.json       running / done / failed, with counts of steps and unconverged steps
@@ -17,6 +18,7 @@ both to the checkpoint and continues, so its outputs equal an uninterrupted run'
 """
 
 import json
+import threading
 import time
 from pathlib import Path
 
@@ -28,6 +30,7 @@ from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
+    GSD_FILE,
     LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
@@ -50,6 +53,9 @@ from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
 from openmm_rings.protocol.step import quasistatic_step
 
 FRAME_VARIABLES = ("density", "step", "cycle", "pressure")
+
+_STATUS_LOCK = threading.RLock()
+"""Held while status.json is written (by the run, or by :meth:`Run.record_stop`)."""
 
 class Run:
     """A protocol bound to a run directory.
@@ -166,26 +172,70 @@ class Run:
             ) from None
 
     def _execute(self, progress):
+        # Whatever ends the process early (an exception, or the KeyboardInterrupt that
+        # Ctrl-C and the CLI's SIGTERM handler raise), at whatever stage (building the
+        # minimizer, equilibration, restoring, a step), leaves status.json saying
+        # "failed" and why; a resumed run says "running" from its first moment.
         progress = progress if progress is not None else Progress(self.total_steps)
-        minimizer = Minimizer(
-            self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
-        )
-        self.platform = minimizer.platform_name
-        if (self.directory / CHECKPOINT_FILE).exists():
-            state = self._restore()
-        else:
-            state = self._begin(minimizer)
+        state = None
+        self._running = True
         try:
+            minimizer = Minimizer(
+                self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
+            )
+            self.platform = minimizer.platform_name
+            if (self.directory / CHECKPOINT_FILE).exists():
+                state = self._state = self._restore()
+                self._write_status(state["cursor"], state["unconverged"], "running")
+            else:
+                state = self._state = self._begin(minimizer)
             self._walk(state, minimizer, progress)
         except BaseException as err:
-            error = f"{type(err).__name__}: {err}"
-            self._write_status(state["cursor"], state["unconverged"], "failed", error=error)
+            error = f"{type(err).__name__}: {err}" if str(err) else type(err).__name__
+            if isinstance(err, KeyboardInterrupt):
+                error = f"interrupted by {err}" if str(err) else "interrupted (KeyboardInterrupt)"
+            self._write_failure(state, error)
             raise
         finally:
-            state["observables"].close()
-            state["trajectory"].close()
+            with _STATUS_LOCK:
+                self._running = False
+            self._state = None
+            if state is not None:
+                state["observables"].close()
+                state["trajectory"].close()
             progress.close()
         return self._write_status(state["cursor"], state["unconverged"], "done")
+
+    _running = False
+    _state = None
+
+    def record_stop(self, reason):
+        """Write ``status.json`` = failed with ``reason`` now, from any thread.
+
+        For a signal that arrives while the main thread is inside one long OpenMM call
+        (a whole FIRE minimization is one ``step``, minutes on a large jammed system):
+        Python runs the signal's handler only when that call returns, and a batch
+        scheduler's SIGKILL may come first. The CLI calls this from a thread woken by
+        the signal itself (:func:`signal.set_wakeup_fd`); when the main thread gets to
+        the handler, :meth:`execute` writes the status again at the step it stopped at.
+        """
+        with _STATUS_LOCK:
+            if self._running:
+                self._write_failure(self._state, reason)
+
+    def _write_failure(self, state, error):
+        """``status.json`` = failed, with the reason, at the last step taken (or stored)."""
+        if state is not None:
+            cursor, unconverged = state["cursor"], state["unconverged"]
+        else:
+            cursor, unconverged = self.schedule.start(), 0
+            try:
+                meta = io.load_checkpoint(self.directory / CHECKPOINT_FILE)[1]
+                cursor, unconverged = Cursor(**meta["cursor"]), meta["unconverged"]
+            except Exception:  # no checkpoint yet (or an unreadable one): step 0
+                pass
+        if (self.directory / PROTOCOL_FILE).exists():  # else nothing of the run exists yet
+            self._write_status(cursor, unconverged, "failed", error=error)
 
     def _walk(self, state, minimizer, progress):
         step = self.protocol["step"]
@@ -222,7 +272,8 @@ class Run:
         Returns
         -------
         observables : openmm_rings.io.ObservablesWriter
-        trajectory : openmm_rings.io.TrajectoryWriter
+        trajectory : openmm_rings.io.FrameWriters
+            trajectory.nc and trajectory.gsd, fed the same frames.
         """
         self._write_description()
         return self._open_tables()
@@ -243,7 +294,8 @@ class Run:
             title=self.protocol["name"],
             precise=self.protocol["output"]["precise_frames"],
         )
-        return observables, trajectory
+        viewer = io.GsdWriter(self.directory / GSD_FILE, self.assembly.ring_sizes)
+        return observables, io.FrameWriters(trajectory, viewer)
 
     def _begin(self, minimizer):
         # The tables are created only once the initial state exists, so that a run
@@ -294,10 +346,17 @@ class Run:
             "observables": io.ObservablesWriter.resume(
                 self.directory / OBSERVABLES_FILE, COLUMNS, meta["rows"]
             ),
-            "trajectory": io.TrajectoryWriter.resume(
-                self.directory / TRAJECTORY_FILE, meta["frames"]
-            ),
+            "trajectory": self._resume_frames(meta["frames"]),
         }
+
+    def _resume_frames(self, n_frames):
+        writers = [io.TrajectoryWriter.resume(self.directory / TRAJECTORY_FILE, n_frames)]
+        # A run begun before trajectory.gsd existed goes on without one.
+        if (self.directory / GSD_FILE).exists():
+            writers.append(
+                io.GsdWriter.resume(self.directory / GSD_FILE, n_frames, self.assembly.ring_sizes)
+            )
+        return io.FrameWriters(*writers)
 
     def _row(self, cursor, leg, direction, result):
         row = {"step": cursor.step, "cycle": cursor.cycle, "leg": leg, "direction": direction}
@@ -396,5 +455,6 @@ class Run:
         }
         if error:
             summary["error"] = error
-        io.atomic_write_text(self.directory / STATUS_FILE, json.dumps(summary, indent=2))
+        with _STATUS_LOCK:
+            io.atomic_write_text(self.directory / STATUS_FILE, json.dumps(summary, indent=2))
         return summary

@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from openmm_rings.cli import main
-from openmm_rings.io import is_locked, read_frames, read_observables, run_lock
+from openmm_rings.io import is_locked, read_frames, read_gsd_frames, read_observables, run_lock
 from openmm_rings.protocol import Run, load_protocol
 from openmm_rings.protocol.observe import COLUMNS
 
@@ -62,6 +62,26 @@ def test_trajectory_opens_with_mdtraj_and_matches_observables(finished_run):
     assert np.all(frames["positions"][:, :, 2] == 0.0)
 
 
+def test_viewer_trajectory_holds_the_netcdf_frames_with_bonds(finished_run):
+    """trajectory.gsd: the frames of trajectory.nc, in reduced units, with every bond."""
+    gsd = read_gsd_frames(finished_run / "trajectory.gsd")
+    frames = read_frames(finished_run / "trajectory.nc")
+    np.testing.assert_array_equal(gsd["timestep"], frames["step"])
+    np.testing.assert_array_equal(gsd["box_length"], frames["box_length"])
+    np.testing.assert_array_equal(gsd["density"], frames["density"])
+    L = frames["box_length"][:, None, None]
+    d = gsd["positions"][:, :, :2] + L / 2 - frames["positions"][:, :, :2]
+    d -= L * np.round(d / L)
+    assert np.abs(d).max() < 1e-5 * L.max()
+    assert np.all(gsd["positions"][:, :, 2] == 0.0)
+    ovito_io = pytest.importorskip("ovito.io")
+    pipeline = ovito_io.import_file(str(finished_run / "trajectory.gsd"))
+    assert pipeline.num_frames == len(frames["step"])
+    last = pipeline.compute(pipeline.num_frames - 1)
+    assert last.particles.bonds.count == 48
+    assert last.cell[0, 0] == pytest.approx(frames["box_length"][-1], rel=1e-6)
+
+
 def test_pressure_is_tiny_before_jamming_and_rises_after(finished_run):
     """Before jamming P is the residue of |F| < 1e-7 (~ ftol b / L^2 here), then it rises."""
     obs = read_observables(finished_run / "observables.csv")
@@ -73,7 +93,9 @@ def test_pressure_is_tiny_before_jamming_and_rises_after(finished_run):
     assert np.all(np.diff(obs["P"][onset : np.flatnonzero(first)[-1] + 1]) > 0)
 
 
-@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+@pytest.mark.parametrize(
+    "signum", [signal.SIGKILL, signal.SIGTERM, signal.SIGINT], ids=["SIGKILL", "SIGTERM", "SIGINT"]
+)
 def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finished_run, signum):
     out = tmp_path / "killed"
     command = [
@@ -97,11 +119,14 @@ def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finish
     killed_rows = table.read_text().count("\n") - 1
     assert 0 < killed_rows < 54
     status = json.loads((out / "status.json").read_text())
-    if signum == signal.SIGTERM:
-        # A batch scheduler's SIGTERM: exit 130, the status says why, the message says how on.
+    if signum != signal.SIGKILL:
+        # A batch scheduler's SIGTERM, or Ctrl-C: exit 130, the status says why and at
+        # which step, the message says how to go on.
+        name = signal.Signals(signum).name
         assert process.returncode == 130
-        assert status["status"] == "failed" and "SIGTERM" in status["error"]
-        assert "interrupted by SIGTERM" in stderr and "--resume" in stderr
+        assert status["status"] == "failed" and status["error"] == f"interrupted by {name}"
+        assert killed_rows - 1 <= status["steps"] <= killed_rows + 1
+        assert f"interrupted by {name}" in stderr and "--resume" in stderr
     else:
         assert process.returncode == -signal.SIGKILL and status["status"] == "running"
     assert subprocess.run(command + ["--resume"], stderr=subprocess.DEVNULL).returncode == 0
@@ -113,6 +138,10 @@ def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finish
     assert set(a) == set(b)
     for key in a:
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+    a, b = (read_gsd_frames(d / "trajectory.gsd") for d in (out, finished_run))
+    assert set(a) == set(b)
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=f"trajectory.gsd {key}")
 
 
 def test_resume_of_a_finished_run_does_nothing(finished_run, tiny_protocol, capsys):
