@@ -36,7 +36,7 @@ import numpy as np
 
 from openmm_rings.geometry import wrap
 from openmm_rings.io.atomic import fsync_path, replacing
-from openmm_rings.io.topology import ring_bonds
+from openmm_rings.io.psf import ring_bonds
 
 LOG_PREFIX = "openmm_rings/"
 """Prefix of the per-frame scalars in the ``log`` section."""
