@@ -21,11 +21,15 @@ for any other engine's that differs from it in energy by more than 1e-10 relativ
 its ``minimize`` command); the toolkit's per-stage split (device, polish, certify)
 is printed beside it.
 
-Usage::
+The committed chain (benchmarks/data/chain_M0_25x100_seed1.npz, 14 frames from the
+quench to rho = 0.112) is a run of benchmarks/chain_M0_25x100.yaml; any run directory
+with a frame per step serves too. Usage::
 
-    openmm-rings run protocols/reduced/fig1_compression_M0_jamming.yaml --out RUN
-    python benchmarks/bench_second_order.py --run RUN --fire-only \
+    python benchmarks/bench_second_order.py --steps 5:13 --fire-only \
         --out benchmarks/results/second_order_M0_25x100_a0.99.json
+    python benchmarks/bench_second_order.py --steps 6:13 --alpha 0.998 --fire-only
+    openmm-rings run benchmarks/chain_M0_25x100.yaml --out RUN     # the chain anew
+    python benchmarks/bench_second_order.py --run RUN
 """
 
 import argparse
@@ -40,10 +44,36 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from bench_step import machine  # noqa: E402
 
+CHAIN = Path(__file__).parent / "data" / "chain_M0_25x100_seed1.npz"
+"""The frames of a run of benchmarks/chain_M0_25x100.yaml (float64 x, y per step)."""
+
+
+def load_chain(path):
+    """(assembly, positions (n, N, 3), box lengths (n,), alpha) of a run dir or chain .npz."""
+    from openmm_rings import Assembly
+
+    if path.suffix == ".npz":
+        data = np.load(path)
+        xy = data["positions"]
+        positions = np.concatenate([xy, np.zeros(xy.shape[:2] + (1,))], axis=2)
+        lengths = data["box_length"]
+        assembly = Assembly.from_arrays(data["ring_sizes"], data["ring_K"], float(lengths[0]),
+                                        positions[0])
+        return assembly, positions, lengths, float(data["alpha"])
+    from openmm_rings.io.layout import TRAJECTORY_FILE
+    from openmm_rings.io.trajectory_reader import read_frames
+    from openmm_rings.protocol.prepare import build_assembly, load_protocol
+
+    protocol = load_protocol(path / "protocol.yaml")
+    frames = read_frames(path / TRAJECTORY_FILE)
+    return (build_assembly(protocol), frames["positions"], frames["box_length"],
+            protocol["step"]["alpha"])
+
 
 def parse(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--run", type=Path, required=True, help="run directory")
+    parser.add_argument("--run", type=Path, default=CHAIN,
+                        help="run directory, or a chain .npz (default: the committed chain)")
     parser.add_argument("--steps", default=None, help="first:last step (frame indices)")
     parser.add_argument("--alpha", type=float, default=None,
                         help="instead of replaying frames: from frame FIRST - 1, LAST - FIRST"
@@ -78,15 +108,9 @@ def main(argv=None):
 
         ensure_library_path()
     from openmm_rings.geometry import wrap
-    from openmm_rings.io.layout import TRAJECTORY_FILE
-    from openmm_rings.io.trajectory_reader import read_frames
     from openmm_rings.minimize import Minimizer
-    from openmm_rings.protocol.prepare import build_assembly, load_protocol
 
-    protocol = load_protocol(args.run / "protocol.yaml")
-    assembly = build_assembly(protocol)
-    frames = read_frames(args.run / TRAJECTORY_FILE)
-    positions, lengths = frames["positions"], frames["box_length"]
+    assembly, positions, lengths, chain_alpha = load_chain(args.run)
     first, last = 1, len(lengths) - 1
     if args.steps:
         first, last = (int(v) for v in args.steps.split(":"))
@@ -143,7 +167,7 @@ def main(argv=None):
             print(_line(row), flush=True)
     report = {"machine": machine(), "run": str(args.run), "setup_s": setup,
               "n_monomers": assembly.n_monomers,
-              "alpha": args.alpha or protocol["step"]["alpha"], "replayed": args.alpha is None,
+              "alpha": args.alpha or chain_alpha, "replayed": args.alpha is None,
               "switch": engines["default"].switch, "rows": rows}
     print(_summary(rows))
     if args.out:
