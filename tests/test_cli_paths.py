@@ -238,6 +238,7 @@ def test_centers_remap_keeps_unjammed_rings_at_their_minimum(tmp_path):
         d -= boxes[k] * np.round(d / boxes[k])
         # tolerance: round-off of unwrapping and wrapping coordinates of size ~10
         assert np.abs(d).max() < 1e-12, f"step {k}"
+
     # Shapes kept: each ring's bond vectors are those of the initial state.
     def bonds(frame, box):
         d = np.diff(frame.reshape(len(sizes), -1, 2), axis=1)
