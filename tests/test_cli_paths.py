@@ -48,7 +48,7 @@ SWEEP_BASE = textwrap.dedent("""\
     name: tiny
     system: {parameter_set: M0, n_rings: 4, mean_monomers: 12}
     initial: {equilibration_time: 0.5}
-    step: {alpha: 0.98, platform: Reference}
+    step: {alpha: 0.98}
     schedule:
       - to: 0.66
       - to: 0.55
@@ -64,7 +64,11 @@ def sweep_dir(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("sweep")
     (tmp / "base.yaml").write_text(SWEEP_BASE)
     (tmp / "sweep.yaml").write_text(SWEEP)
-    assert main(["sweep", str(tmp / "sweep.yaml"), "--out", str(tmp / "out")]) == 0
+    sweep = str(tmp / "sweep.yaml")
+    assert main(["sweep", sweep, "--out", str(tmp / "dry"), "--dry-run"]) == 0
+    assert not (tmp / "dry").exists()  # a dry run writes nothing
+    argv = ["sweep", sweep, "--out", str(tmp / "out"), "--platform", "Reference"]
+    assert main(argv) == 0
     return tmp / "out"
 
 
@@ -97,6 +101,7 @@ def test_sweep_command_summary_matches_each_runs_observables(sweep_dir):
         run = sweep_dir / row["run"]
         status = json.loads((run / "status.json").read_text())
         assert row["status"] == "done" == status["status"]
+        assert status["platform"] == "Reference"  # --platform reached every run
         assert int(row["seed"]) == int(row["run"].split("-")[1])
         table = read_table(run / "observables.csv")
         assert int(row["steps"]) == int(table["step"][-1]) == status["steps"]
@@ -114,6 +119,7 @@ def test_sweep_command_summary_matches_each_runs_observables(sweep_dir):
 def test_sweep_runs_are_the_protocol_run_alone(sweep_dir, tmp_path):
     """A sweep run is the base protocol with its seed: a plain `run` gives the same rows."""
     alone_protocol = SWEEP_BASE.replace("mean_monomers: 12", "mean_monomers: 12, seed: 2")
+    alone_protocol = alone_protocol.replace("alpha: 0.98", "alpha: 0.98, platform: Reference")
     (tmp_path / "p.yaml").write_text(alone_protocol)
     assert main(["run", str(tmp_path / "p.yaml"), "--out", str(tmp_path / "alone")]) == 0
     alone = read_table(tmp_path / "alone" / "observables.csv")
