@@ -1,9 +1,10 @@
 """An independent audit of every column of observables.csv.
 
 A short real run (8 K30 rings of 16 monomers, Reference platform, compressed through
-jamming with a float64 frame per step) is re-evaluated from its saved frames with code
-that shares nothing with the package: the files are read with netCDF4 and numpy directly,
-and every number is recomputed here by brute force from SPEC sections 1 and 5:
+jamming and decompressed a little, with a float64 frame per step) is re-evaluated from
+its saved frames with code that shares nothing with the package: the files are read
+with netCDF4 and numpy directly, and every number is recomputed here by brute force
+from SPEC sections 1 and 5:
 
 - energies and forces: all-pairs WCA (no exclusions), FENE on ring bonds, bending
   K (1 + cos theta) on every consecutive triple, written out term by term below;
@@ -35,9 +36,10 @@ PROTOCOL = textwrap.dedent("""\
     step: {alpha: 0.985, platform: Reference}
     schedule:
       - to: 0.58
+      - to: 0.53
     output: {every: 1, turning_points: true}
     """)
-ALPHA, TARGET, FTOL = 0.985, 0.58, 1e-7
+ALPHA, TARGETS, FTOL = 0.985, (0.58, 0.53), 1e-7
 
 EPS, SIGMA, K_FENE, R_FENE = 1.0, 1.0, 15.0, 1.5
 R_CUT = 2.0 ** (1.0 / 6.0) * SIGMA
@@ -296,14 +298,21 @@ def test_bookkeeping_columns_follow_the_protocol(audited_run):
     direction = np.array([int(v) for v in table["direction"]])
     box = _floats(table["L"])
     assert np.array_equal(step, np.arange(len(step)))
-    # The initial state is step 0, outside any leg's motion; the single compression is
-    # leg 0, direction +1, cycle 1 (cycles count compressions).
+    # The initial state is step 0, outside any leg's motion; the compression is leg 0,
+    # direction +1, cycle 1 (cycles count compressions); the decompression leg 1,
+    # direction -1, still cycle 1.
     assert direction[0] == 0 and cycle[0] == 0 and leg[0] == 0
-    assert np.all(direction[1:] == 1) and np.all(cycle[1:] == 1) and np.all(leg[1:] == 0)
-    # L_j = L_0 alpha^j, the last step clipped onto the target density.
-    np.testing.assert_allclose(box[:-1], box[0] * ALPHA ** np.arange(len(box) - 1), rtol=1e-12)
-    assert n_monomers / box[-1] ** 2 == pytest.approx(TARGET, rel=1e-12)
-    assert box[-2] * ALPHA <= box[-1] < box[-2]
+    turn = int(np.argmin(box))
+    assert np.all(direction[1 : turn + 1] == 1) and np.all(leg[1 : turn + 1] == 0)
+    assert np.all(direction[turn + 1 :] == -1) and np.all(leg[turn + 1 :] == 1)
+    assert np.all(cycle[1:] == 1) and len(box) - turn > 2
+    # L_j = L_0 alpha^j, each leg's last step clipped onto its target density.
+    np.testing.assert_allclose(box[:turn], box[0] * ALPHA ** np.arange(turn), rtol=1e-12)
+    assert n_monomers / box[turn] ** 2 == pytest.approx(TARGETS[0], rel=1e-12)
+    assert n_monomers / box[-1] ** 2 == pytest.approx(TARGETS[1], rel=1e-12)
+    ratio = box[1:] / box[:-1]
+    assert np.all((ratio[:turn] >= ALPHA * (1 - 1e-12)) & (ratio[:turn] < 1))
+    assert np.all((ratio[turn:] <= 1 / ALPHA * (1 + 1e-12)) & (ratio[turn:] > 1))
     # The minimizer's own columns: converged means fnorm < ftol; work is counted.
     converged = np.array([{"True": True, "False": False}[v] for v in table["converged"]])
     fnorm = _floats(table["fnorm"])
