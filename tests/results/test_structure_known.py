@@ -174,6 +174,9 @@ def test_defect_table_counts_the_hand_derived_defects(known_run):
         assert row["defect_fraction"] == pytest.approx(n_defective / N_RINGS, rel=1e-12)
         assert (row["n_z5"], row["n_z6"], row["n_z7"], row["n_other"]) == (n5, n6, n7, other)
         assert row["rho"] == pytest.approx(known_run["rho"][row["step"]], rel=1e-12)
+        assert row["rho_target"] == pytest.approx(row["rho"], rel=1e-12)
+        assert (row["cycle"], row["leg"], row["direction"]) == (1, 0, 1)
+        assert row["frame"] == row["step"]  # a frame per step, from step 0
 
 
 def test_each_ring_has_its_hand_derived_coordination(known_run):
@@ -189,6 +192,12 @@ def test_each_ring_has_its_hand_derived_coordination(known_run):
 def test_frame_series_broken_bonds_and_nonaffine_motion(known_run):
     rows = sorted(known_run["analysis"].frame_series_rows, key=lambda r: r["step"])
     assert [row["N_def"] for row in rows] == [2.0, 2.0, 4.0, 2.0]
+    assert [row["step"] for row in rows] == [0, 1, 2, 3]
+    assert [row["direction"] for row in rows] == [0, 1, 1, 1]
+    np.testing.assert_allclose([row["rho"] for row in rows], known_run["rho"], rtol=1e-12)
+    assert [row["defect_fraction"] for row in rows] == pytest.approx(
+        [3 / N_RINGS, 3 / N_RINGS, 7 / N_RINGS, 3 / N_RINGS], rel=1e-12
+    )
     assert np.isnan(rows[0]["f_b"])
     assert rows[1]["f_b"] == 0.0 and rows[1]["msd_nonaffine"] == pytest.approx(0, abs=1e-20)
     assert rows[2]["f_b"] == pytest.approx(1 / 165, rel=1e-12)
@@ -282,3 +291,15 @@ def test_stroboscopic_series_of_a_t1_flip_and_turned_rings(flipped, synthetic):
     assert backward["msd"] == pytest.approx((4 * push**2 + (0.2 * spacing) ** 2) / n, rel=1e-9)
     assert backward["mean_cos_dtheta"] == pytest.approx((n - len(TURNED) + COS_SUM) / n, rel=1e-12)
     assert rows[0]["f_b"] == 0.0 and rows[0]["dL2"] == pytest.approx(0.0, abs=1e-24)
+    assert [row["visit"] for row in rows] == [1, 2, 3]
+    assert all(row["rho_turn"] == pytest.approx(s.density(s.J_T), rel=1e-12) for row in rows)
+    # <dr^2> / <R_g^2>: R_g^2 of the earlier frame's rings, by hand (the rings are rigid).
+    positions = s.configuration(box, s.ASPECT_UP)[:, :2].reshape(n, -1, 2)
+    d = positions - positions[:, :1]
+    d -= box * np.round(d / box)
+    rg2 = np.mean(np.sum((d - d.mean(axis=1, keepdims=True)) ** 2, axis=2))
+    assert forward["msd_over_rg2"] == pytest.approx(forward["msd"] / rg2, rel=1e-9)
+    # Orientation against the last visit (cycle 4, unperturbed).
+    cos_turned = (n - len(TURNED) + COS_SUM) / n
+    assert forward["mean_cos_dtheta_last"] == pytest.approx(cos_turned, rel=1e-12)
+    assert backward["mean_cos_dtheta_last"] == pytest.approx(1.0, abs=1e-12)
