@@ -57,10 +57,14 @@ A, B, C, D = site(5, 1), site(6, 1), site(6, 2), site(6, 0)
 
 
 def lattice(box_length):
-    """(56, 2) lattice sites scaled to the box, with an offset off the boundary."""
+    """(56, 2) lattice sites scaled to the box.
+
+    The offset puts the vertical cell edges of even rows on the box edge x = 0 (sites at
+    x = -6 and 6): those bonds exist only through the periodic boundary of the grid.
+    """
     step_y = L0 / ROWS
     sites = [
-        ((column + 0.5 * (row % 2)) * SPACING + 0.3, row * step_y + 0.2)
+        ((column + 0.5 * (row % 2)) * SPACING + 6.0, row * step_y + 5.45)
         for row in range(ROWS)
         for column in range(COLUMNS)
     ]
