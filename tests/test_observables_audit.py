@@ -226,9 +226,9 @@ def _check_close(name, got, want, rtol, atol):
 
 KNOWN = (
     "step cycle leg direction rho L P E E_wca E_fene E_bend Z mean_a chi_a phi "
-    "fnorm converged iterations force_evaluations wall_s"
+    "fnorm converged iterations force_evaluations wall_s newton_solves lambda_min"
 ).split()
-PENDING = ("lambda_min",)
+PENDING = ()
 """Columns announced but not audited yet: only checked to be finite numbers."""
 
 
@@ -322,3 +322,53 @@ def test_bookkeeping_columns_follow_the_protocol(audited_run):
     assert np.all(iterations >= 1) and np.all(evaluations >= iterations)
     wall = _floats(table["wall_s"])
     assert np.all(wall > 0) and np.all(wall < 120)
+
+
+def _curvature_off_translations(model, xy, box, h=1e-5):
+    """Lowest eigenvalue of the test model's Hessian apart from the two translations.
+
+    The Hessian by central differences of the model's forces (error ~1e-5 of its largest
+    entries); its lowest eigenvector off the two eigenvalues nearest 0 (the translations
+    of a single jammed cluster) is then refined into a Rayleigh quotient from a second
+    difference of the energy along it (error second order in the eigenvector's).
+    """
+    n = len(xy)
+    hessian = np.zeros((2 * n, 2 * n))
+    for k in range(2 * n):
+        x = xy.copy()
+        x[k // 2, k % 2] += h
+        plus = model.evaluate(x, box)[1].ravel()
+        x[k // 2, k % 2] -= 2 * h
+        minus = model.evaluate(x, box)[1].ravel()
+        hessian[:, k] = -(plus - minus) / (2 * h)
+    values, vectors = np.linalg.eigh(0.5 * (hessian + hessian.T))
+    keep = np.argsort(np.abs(values))[2:]
+    lowest = keep[np.argmin(values[keep])]
+    v = vectors[:, lowest].reshape(n, 2)
+    step = 1e-3
+    second = (model.energy(xy + step * v, box) - 2 * model.energy(xy, box)
+              + model.energy(xy - step * v, box)) / step**2
+    return second, values[lowest]
+
+
+def test_lambda_min_is_the_lowest_curvature_of_jammed_states(audited_run):
+    """lambda_min on the three most compressed (jammed, one cluster) frames equals the
+    lowest curvature of the test's own model off the two translations: to 1e-5 relative
+    against the Rayleigh quotient, and the raw finite-difference eigenvalue agrees to 1e-4
+    (measured: 1e-7 to 5e-7 for both). Solves are counted as integers >= 0."""
+    table, frames = audited_run["table"], audited_run["frames"]
+    model = Model(audited_run["sizes"], audited_run["ring_K"])
+    solves = [int(v) for v in table["newton_solves"]]
+    assert min(solves) >= 0
+    pressure = _floats(table["P"])
+    lam = _floats(table["lambda_min"])
+    row_of_step = {int(s): i for i, s in enumerate(table["step"])}
+    jammed = [k for k, step in enumerate(frames["step"]) if pressure[row_of_step[step]] > 0.5]
+    assert len(jammed) >= 3
+    for k in sorted(jammed, key=lambda k: -pressure[row_of_step[frames["step"][k]]])[:3]:
+        xy, box = frames["positions"][k][:, :2], frames["box_length"][k]
+        quotient, raw = _curvature_off_translations(model, xy, box)
+        got = lam[row_of_step[frames["step"][k]]]
+        assert got > 0
+        assert got == pytest.approx(quotient, rel=1e-5)
+        assert got == pytest.approx(raw, rel=1e-4)
