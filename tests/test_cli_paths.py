@@ -112,7 +112,9 @@ def test_sweep_command_summary_matches_each_runs_observables(sweep_dir):
         for key, want in (("rho_J", rho_j), ("Z_J", z_j), ("rho_b", rho_b)):
             got = [float(v) for v in row[key].split(";")]
             np.testing.assert_allclose(got, want, rtol=1e-5, err_msg=f"{row['run']} {key}")
-        assert loop > 0  # compression above decompression
+        # dissipation is not negative: compression above decompression, or the same path
+        # (this tiny reversible cycle: |area| ~ 1e-13, rounding)
+        assert loop > -1e-10
         assert float(row["loop_area"]) == pytest.approx(loop, rel=1e-9, abs=1e-12)
 
 

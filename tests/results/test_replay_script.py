@@ -29,7 +29,9 @@ def test_replay_reproduces_a_converged_step(script, every_step_run):
 
 def test_overrides_replace_the_runs_minimizer(script, every_step_run):
     result, _ = script["replay"](every_step_run, 3, method="cg", fallback=None)
-    assert result.method == "cg" and result.converged
+    assert result.method.split("+")[0] == "cg" and result.converged
+    alone, _ = script["replay"](every_step_run, 3, method="cg", fallback=None, polish="none")
+    assert alone.method == "cg" and alone.newton_solves == 0 and alone.converged
 
 
 def test_main_prints_and_saves(script, every_step_run, tmp_path, capsys):
