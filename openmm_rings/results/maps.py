@@ -12,6 +12,7 @@ from matplotlib.colors import Normalize
 
 from .plots import (
     LINE_CMAP,
+    NDEF_MEANING,
     ROD_CMAP,
     draw_defect_map,
     draw_rings,
@@ -41,6 +42,9 @@ def plot_defect_map(ax, analysis, hit):
     draw_defect_map(ax, analysis.run, frame, structure)
     info = analysis.run.frame_info(frame)
     defects = structure.defect_content
+    legend = ax.get_legend()
+    if legend is not None:
+        legend.set_title(NDEF_MEANING, prop={"size": "x-small"})
     ax.set_title(
         rf"cycle {leg.cycle}, $\rho={info['rho']:.4g}$, $N_\mathrm{{def}}={defects:g}$",
         fontsize="small",
@@ -96,7 +100,10 @@ def plot_configuration(ax, analysis, color="asphericity", frame=None, norm=None)
 
 
 def plot_rods(ax, analysis, last=10, weight_by_da=False):
-    """Rods at rho_t over the last cycles, coloured by cos(dtheta) to the last frame.
+    """Rods at rho_t over the last ``last`` visits, coloured by cos(dtheta) to the last.
+
+    A run with fewer visits draws all it has and says so in the title ("all 3 visits
+    (fewer than 10)"), never "last 10".
 
     With ``weight_by_da`` each rod is also scaled by |da| to the previous visit
     divided by the 95th percentile of the |da| drawn, capped at 1 (so that a few large
@@ -107,6 +114,7 @@ def plot_rods(ax, analysis, last=10, weight_by_da=False):
         unavailable(ax, "fewer than two visits of the turning density")
         return None
     window = frames[-last:] if not weight_by_da else frames[-last - 1 :]
+    shortened = window.size < (last + 1 if weight_by_da else last)
     structures = [analysis.structures(f) for f in window]
     last_axes = structures[-1].directions
     values = [np.abs(np.einsum("ij,ij->i", s.directions, last_axes)) for s in structures]
@@ -136,7 +144,13 @@ def plot_rods(ax, analysis, last=10, weight_by_da=False):
         alpha=0.6,
     )
     what = r"rods $\times|\Delta a|$" if weight_by_da else "rods"
-    ax.set_title(rf"{what}, $\rho_t={rho_t:.4g}$, last {len(structures)} visits", fontsize="small")
+    if not shortened:
+        visits = f"last {len(structures)} visits"
+    elif weight_by_da:
+        visits = f"all {len(structures)} visits after the first (fewer than {last})"
+    else:
+        visits = f"all {len(structures)} visits (fewer than {last})"
+    ax.set_title(rf"{what}, $\rho_t={rho_t:.4g}$, {visits}", fontsize="small")
     ax.figure.colorbar(
         ScalarMappable(rods.norm, rods.get_cmap()),
         ax=ax,

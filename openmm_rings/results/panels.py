@@ -21,6 +21,8 @@ from openmm_rings.analysis import bulk_modulus
 from .plots import (
     CYCLE_LABEL,
     DP_LABEL,
+    NDEF_LABEL,
+    NDEF_MEANING,
     P_LABEL,
     RHO_LABEL,
     mark_density,
@@ -204,8 +206,8 @@ def plot_defect_series(ax, analyses, rho=None):
         return None
     cycle_axis(ax)
     ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # a count of rings
-    ax.set_ylabel(r"$N_\mathrm{def}$")
-    ax.legend(fontsize="x-small")
+    ax.set_ylabel(NDEF_LABEL)
+    ax.legend(fontsize="x-small", title=NDEF_MEANING, title_fontsize="x-small")
     return ax
 
 
@@ -234,22 +236,31 @@ def plot_strobe_quantity(ax, analyses, key, ylabel, direction=1):
 
 
 def plot_orientation_series(ax, analysis):
-    """<cos dtheta> at rho_t against cycle: to the last frame and between visits."""
+    """<cos dtheta> at rho_t against cycle: to the last visit and to the previous visit.
+
+    The last visit is never compared with itself: the "to the last visit" curve leaves
+    out the row whose later frame is the last visit (it would read 1 by definition), and
+    says so in the legend when that leaves no point (a run with two visits).
+    """
     rows = analysis.strobe_group(1)
     if not rows:
-        unavailable(ax, "no stroboscopic series")
+        unavailable(ax, "no stroboscopic series (needs >= 2 visits of the turning density)")
         return None
-    cycles = [r["cycle_b"] for r in rows]
+    last_frame = rows[-1]["frame_b"]
+    to_last = [r for r in rows if r["frame_b"] != last_frame]
+    if to_last:
+        ax.plot(
+            [r["cycle_b"] for r in to_last],
+            [r["mean_cos_dtheta_last"] for r in to_last],
+            "o-",
+            ms=3,
+            lw=0.9,
+            label="to the last visit",
+        )
+    else:
+        ax.plot([], [], "o-", ms=3, lw=0.9, label="to the last visit: needs >= 3 visits")
     ax.plot(
-        cycles,
-        [r["mean_cos_dtheta_last"] for r in rows],
-        "o-",
-        ms=3,
-        lw=0.9,
-        label="to the last visit",
-    )
-    ax.plot(
-        cycles,
+        [r["cycle_b"] for r in rows],
         [r["mean_cos_dtheta"] for r in rows],
         "s--",
         ms=3,
@@ -320,28 +331,57 @@ def plot_hysteresis(ax, analysis):
     return ax
 
 
+def unjammed_stress(row, p_j):
+    """Whether a monomer-stress row is at an unjammed density: P <= ``p_j`` on both
+    branches, or dP_m with no spread (its histogram would be a spike of height
+    1 / bin width, some 1e8 on a log axis, that flattens every other curve)."""
+    pressure = max(abs(row["P_compression"]), abs(row["P_decompression"]))
+    spread = row["std_dP_m"]
+    return bool(pressure <= p_j or not np.isfinite(spread) or spread <= 0.0)
+
+
 def plot_stress_histograms(ax, analysis, bins=60):
-    """Distributions of dP_m at the shared frame densities, labelled by drho."""
+    """Distributions of dP_m at the shared frame densities, labelled by drho.
+
+    Densities where the packing is unjammed (:func:`unjammed_stress`) get no
+    histogram: a dotted line at their median dP_m and a legend entry saying why, so
+    that the y range is the jammed distributions'.
+    """
     rows, samples = analysis.stress
     if not rows:
         unavailable(ax, "no frames on both branches at one density")
         return None
+    jammed = 0
     for k, row in enumerate(rows):
+        label = rf"$\Delta\rho={row['delta_rho']:.2g}$"
+        if unjammed_stress(row, analysis.p_j):
+            ax.axvline(
+                row["median_dP_m"],
+                color=f"C{k + 1}",
+                ls=":",
+                lw=1.2,
+                label=label + rf": unjammed ($P\leq P_J={analysis.p_j:.0e}$), "
+                r"$\Delta P_m\approx0$, not histogrammed",
+            )
+            continue
         ax.hist(
             samples[f"dP_m_{k}"],
             bins=bins,
             histtype="step",
             density=True,
             color=f"C{k + 1}",
-            label=rf"$\Delta\rho={row['delta_rho']:.2g}$",
+            label=label,
         )
-    ax.set_yscale("log")
-    ax.yaxis.set_minor_formatter(NullFormatter())
+        jammed += 1
+    if jammed:
+        ax.set_yscale("log")
+        ax.yaxis.set_minor_formatter(NullFormatter())
+    else:
+        ax.set_yticks([])
+        ax.set_title("every density unjammed: no distribution to draw", fontsize="small")
     ax.set_xlabel(r"$\Delta P_m\ [\epsilon\,\sigma^{-2}]$")
     ax.set_ylabel(r"probability density of $\Delta P_m$")
     ax.legend(fontsize="x-small")
     if not rows[0]["precise"]:
         ax.set_title("float32 frames: unreliable", fontsize="small", color="C3")
     return ax
-
-

@@ -33,6 +33,10 @@ P_LABEL = r"$P\ [\epsilon\,\sigma^{-2}]$"
 B_LABEL = r"$B = \rho\,\mathrm{d}P/\mathrm{d}\rho\ [\epsilon\,\sigma^{-2}]$"
 DP_LABEL = r"$\Delta P = P_\mathrm{dec} - P_\mathrm{comp}\ [\epsilon\,\sigma^{-2}]$"
 CYCLE_LABEL = r"cycle $C_n$"
+NDEF_LABEL = r"$N_\mathrm{def} = \sum_{z\neq 6}|6-z|/2$"
+"""N_def as a formula (SPEC section 6): sum of |q|/2, q = 6 - z, over rings with z != 6."""
+NDEF_MEANING = r"$N_\mathrm{def}$: defect content $\sum|q|/2$, $q=6-z$, over rings with $z\neq6$"
+"""What N_def means, for a legend title."""
 
 
 def ring_outlines(positions, ring_index, box_length):

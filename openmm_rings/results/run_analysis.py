@@ -2,7 +2,8 @@
 
 :class:`RunAnalysis` computes each table on first use and keeps notes of what it
 had to skip; :func:`analyze` writes every table and figure the run allows into
-``RUN_DIR/analysis/`` (or another folder), plus ``notes.txt`` listing the skips.
+``RUN_DIR/analysis/`` (or another folder), plus ``notes.txt`` listing the skips (only
+when there are any).
 
 Files (each written only when the run allows it):
 
@@ -240,7 +241,8 @@ def analyze(path, out=None, densities=None, grid=None, figures=True, max_frames=
     Returns
     -------
     written : list of Path
-        Files written, ``notes.txt`` last.
+        Files written, ``notes.txt`` last (only when there are notes: a run with
+        none gets no ``notes.txt``, and an earlier one in ``out`` is removed).
     notes : list of str
         What was skipped and why.
     """
@@ -253,6 +255,10 @@ def analyze(path, out=None, densities=None, grid=None, figures=True, max_frames=
 
         written += figure_module.write_run_figures(analysis, out)
     notes = list(dict.fromkeys(analysis.notes))
-    (out / NOTES_FILE).write_text("".join(f"{note}\n" for note in notes))
-    written.append(out / NOTES_FILE)
+    notes_file = out / NOTES_FILE
+    if notes:
+        notes_file.write_text("".join(f"{note}\n" for note in notes))
+        written.append(notes_file)
+    else:
+        notes_file.unlink(missing_ok=True)  # an earlier analysis's notes are not this one's
     return written, notes

@@ -36,7 +36,7 @@ def figure_cycles(analysis, others=(), windows=(10, 50)):
     (c) the last configuration at the defect density, (d, e) its defect maps in the last
     and first cycle, (f) N_def against cycle (``others``: more runs for that panel),
     (g) the last configuration at rho_t, (h, i) rods over the last ``windows`` visits of
-    rho_t, (j) <cos dtheta> against cycle."""
+    rho_t (:func:`plot_rod_windows`), (j) <cos dtheta> against cycle."""
     fig = Figure(figsize=(25.0, 9.5), layout="constrained", dpi=DPI)
     axes = fig.subplots(2, 5).ravel()
     panels.plot_cycles_pressure(axes[0], analysis)
@@ -54,8 +54,28 @@ def figure_cycles(analysis, others=(), windows=(10, 50)):
     maps.plot_defect_map(axes[4], analysis, first)
     panels.plot_defect_series(axes[5], [analysis, *others])
     maps.plot_configuration(axes[6], analysis, norm=norm)
-    for ax, window in zip(axes[7:9], windows, strict=True):
-        maps.plot_rods(ax, analysis, last=window)
+    plot_rod_windows(axes[7:9], analysis, windows)
     panels.plot_orientation_series(axes[9], analysis)
     label_all(axes)
     return fig
+
+
+def plot_rod_windows(axes, analysis, windows):
+    """Rods over the last ``windows[k]`` visits of rho_t on ``axes[k]``, never twice alike.
+
+    A window at least as long as the run's visits draws all of them (titled so); a
+    longer window after it would draw the same picture again, so its panel says how
+    many visits it needs and how many the run has instead.
+    """
+    _, visits = maps.top_frames(analysis)
+    everything = None  # the window that already drew every visit
+    for ax, window in zip(axes, windows, strict=True):
+        if everything is not None and window >= visits.size:
+            unavailable(
+                ax,
+                rf"last {window} visits of $\rho_t$: the run has only {visits.size}"
+                "\n(all of them drawn in the panel before)",
+            )
+            continue
+        if maps.plot_rods(ax, analysis, last=window) is not None and visits.size <= window:
+            everything = window
