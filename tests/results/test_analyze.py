@@ -65,7 +65,7 @@ def test_every_table_and_figure_is_written(analyzed):
     for name in FIGURES:
         data = (analyzed / name).read_bytes()
         assert data.startswith(PNG_SIGNATURE) and len(data) > 20_000, name
-    assert (analyzed / "notes.txt").read_text() == ""
+    assert not (analyzed / "notes.txt").exists()  # no notes: no empty notes.txt
 
 
 def test_written_tables_read_back(analyzed, synthetic):
