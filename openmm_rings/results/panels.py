@@ -268,6 +268,7 @@ def plot_orientation_series(ax, analysis):
         label="to the previous visit",
     )
     cycle_axis(ax)
+    ax.ticklabel_format(axis="y", useOffset=False)  # values near 1 read as they are
     ax.set_ylabel(r"$\langle\cos\Delta\theta\rangle$")
     ax.legend(fontsize="x-small")
     return ax
@@ -360,8 +361,8 @@ def plot_stress_histograms(ax, analysis, bins=60):
                 color=f"C{k + 1}",
                 ls=":",
                 lw=1.2,
-                label=label + rf": unjammed ($P\leq P_J={analysis.p_j:.0e}$), "
-                r"$\Delta P_m\approx0$, not histogrammed",
+                label=label + rf": unjammed ($P\leq P_J$ = {analysis.p_j:g})" "\n"
+                r"$\Delta P_m\approx0$: a line at its median, no histogram",
             )
             continue
         ax.hist(
@@ -376,12 +377,14 @@ def plot_stress_histograms(ax, analysis, bins=60):
     if jammed:
         ax.set_yscale("log")
         ax.yaxis.set_minor_formatter(NullFormatter())
+        low, high = ax.get_ylim()
+        ax.set_ylim(low, high * 30.0)  # room for the legend above the peaks
     else:
         ax.set_yticks([])
         ax.set_title("every density unjammed: no distribution to draw", fontsize="small")
     ax.set_xlabel(r"$\Delta P_m\ [\epsilon\,\sigma^{-2}]$")
     ax.set_ylabel(r"probability density of $\Delta P_m$")
-    ax.legend(fontsize="x-small")
+    ax.legend(fontsize="x-small", loc="upper left")
     if not rows[0]["precise"]:
         ax.set_title("float32 frames: unreliable", fontsize="small", color="C3")
     return ax

@@ -102,7 +102,7 @@ def test_unjammed_stress_does_not_flatten_the_jammed_histogram():
     ax = Figure().subplots()
     plot_stress_histograms(ax, stress_stub(rows, samples))
     assert len(ax.patches) == 1  # one step histogram: the jammed one
-    assert ax.get_ylim()[1] < 1e3  # the old spike reached 1e8
+    assert ax.get_ylim()[1] < 1e4  # the old spike reached 1e8
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert len(legend) == 2 and "unjammed" in legend[1] and "unjammed" not in legend[0]
 
