@@ -103,7 +103,7 @@ def plot_rods(ax, analysis, last=10, weight_by_da=False):
     """Rods at rho_t over the last ``last`` visits, coloured by cos(dtheta) to the last.
 
     A run with fewer visits draws all it has and says so in the title ("all 3 visits
-    (fewer than 10)"), never "last 10".
+    (< 10)"), never "last 10".
 
     With ``weight_by_da`` each rod is also scaled by |da| to the previous visit
     divided by the 95th percentile of the |da| drawn, capped at 1 (so that a few large
@@ -147,9 +147,9 @@ def plot_rods(ax, analysis, last=10, weight_by_da=False):
     if not shortened:
         visits = f"last {len(structures)} visits"
     elif weight_by_da:
-        visits = f"all {len(structures)} visits after the first (fewer than {last})"
+        visits = f"all {len(structures)} visits after the 1st (< {last})"  # da needs a previous
     else:
-        visits = f"all {len(structures)} visits (fewer than {last})"
+        visits = f"all {len(structures)} visits (< {last})"
     ax.set_title(rf"{what}, $\rho_t={rho_t:.4g}$, {visits}", fontsize="small")
     ax.figure.colorbar(
         ScalarMappable(rods.norm, rods.get_cmap()),

@@ -48,7 +48,7 @@ def test_rod_panels_of_a_short_run_are_not_duplicates(fig2, analysis):
     assert visits == 4
     rods = rod_axes(fig2)
     assert len(rods) == 1  # panel h; the old figure drew h and i alike
-    assert "all 4 visits (fewer than 10)" in rods[0].get_title()
+    assert "all 4 visits (< 10)" in rods[0].get_title()
     assert not any("last 4" in t for ax in fig2.axes for t in texts(ax))
     told = [t for ax in fig2.axes for t in texts(ax) if "last 50 visits" in t]
     assert len(told) == 1 and "the run has only 4" in told[0]
