@@ -96,13 +96,20 @@ def ring_clusters(topology, constants, positions, box_length):
         Cluster label of each ring, 0 ... n_clusters - 1.
     """
     xy = wrap(np.asarray(positions, dtype=float)[:, :2], box_length)
+    return connected_components(_contact_graph(topology, constants, xy, box_length)[1],
+                                directed=False)[1]
+
+
+def _contact_graph(topology, constants, xy, box_length):
+    """Monomer pairs of different rings within the cutoff, shape (M, 2), and the ring
+    contact graph (CSR, n_rings x n_rings, symmetric)."""
     pairs, _ = reference.pair_terms(xy, box_length, constants)
     ring = topology.ring_index
-    between = ring[pairs[:, 0]] != ring[pairs[:, 1]]
-    a, b = ring[pairs[between, 0]], ring[pairs[between, 1]]
+    pairs = pairs[ring[pairs[:, 0]] != ring[pairs[:, 1]]]
+    a, b = ring[pairs[:, 0]], ring[pairs[:, 1]]
     n = topology.n_rings
     graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
-    return connected_components(graph, directed=False)[1]
+    return pairs, (graph + graph.T).tocsr()
 
 
 def free_rings(topology, constants, positions, box_length):
@@ -181,20 +188,16 @@ def _unwrapped_clusters(topology, constants, xy, box_length):
     reached from (breadth first over the ring contact graph) is at minimum image.
     """
     whole = unwrap_rings(xy, topology.ring_index, box_length)
-    pairs, _ = reference.pair_terms(xy, box_length, constants)
-    ring = topology.ring_index
-    pairs = pairs[ring[pairs[:, 0]] != ring[pairs[:, 1]]]
-    n = topology.n_rings
+    pairs, graph = _contact_graph(topology, constants, xy, box_length)
     if len(pairs) == 0:
         return whole
+    ring, n = topology.ring_index, topology.n_rings
     a, b = ring[pairs[:, 0]], ring[pairs[:, 1]]
     link = {}  # (ring, ring) -> one monomer pair of theirs in contact
     columns = (a.tolist(), b.tolist(), pairs[:, 0].tolist(), pairs[:, 1].tolist())
     for ra, rb, i, j in zip(*columns, strict=True):
         link.setdefault((ra, rb), (i, j))
         link.setdefault((rb, ra), (j, i))
-    graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
-    graph = (graph + graph.T).tocsr()
     seen = np.zeros(n, dtype=bool)
     offsets, sizes = topology.ring_offsets, topology.ring_sizes
     for root in range(n):
