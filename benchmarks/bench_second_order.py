@@ -30,6 +30,7 @@ with a frame per step serves too. Usage::
     python benchmarks/bench_second_order.py --steps 6:13 --alpha 0.998 --fire-only
     openmm-rings run benchmarks/chain_M0_25x100.yaml --out RUN     # the chain anew
     python benchmarks/bench_second_order.py --run RUN
+    python benchmarks/bench_second_order.py --markdown REPORT.json   # the RESULTS.md table
 """
 
 import argparse
@@ -101,7 +102,22 @@ def dense_lowest(assembly, positions, box_length):
     return float(np.linalg.eigvalsh(dense)[0]), 1e-8 * float(matrix.diagonal().max())
 
 
+def markdown(report):
+    """RESULTS.md rows of a saved report: one line per step and engine, and the sums."""
+    lines = ["| step | rho | engine | iterations | Newton solves | wall s | P | dE / E | "
+             "lowest eigenvalue (dense) |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in report["rows"]:
+        dense = f"{r['dense_lowest']:+.2e}" if "dense_lowest" in r else "same minimum"
+        lines.append(f"| {r['step']} | {r['rho']:.5f} | {r['engine']} | {r['iterations']} | "
+                     f"{r['solves']} | {r['wall']:.1f} | {r['P']:.6e} | {r['dE_rel']:+.1e} | "
+                     f"{dense} |")
+    return "\n".join(lines + ["", _summary(report["rows"])])
+
+
 def main(argv=None):
+    if argv is None and len(sys.argv) == 3 and sys.argv[1] == "--markdown":
+        print(markdown(json.loads(Path(sys.argv[2]).read_text())))
+        return
     args = parse(argv)
     if args.lammps != "none":
         from lammps_rings import ensure_library_path
