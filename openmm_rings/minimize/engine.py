@@ -46,8 +46,8 @@ class Minimizer:
         Rings and model constants (the fixed physics).
     method : str
         Device method: ``"fire"`` (default), ``"cg"`` or ``"local"`` (:data:`METHODS`).
-    polish : str
-        ``"newton"`` (default) or ``"none"`` (:data:`POLISHES`).
+    polish : str or None
+        ``"newton"`` (default) or ``"none"`` (:data:`POLISHES`; None means ``"none"``).
     switch : float
         Force norm at which the device phase hands over to the polish (reduced units).
     platform : str, optional
@@ -86,6 +86,7 @@ class Minimizer:
                  lambda_min=True, escapes=3, **method_options):
         if fallback is not None and fallback not in METHODS:
             raise ParameterError("fallback", f"must be one of {sorted(METHODS)} or None")
+        polish = "none" if polish is None else polish
         if polish not in POLISHES:
             raise ParameterError("polish", f"must be one of {list(POLISHES)}, got {polish!r}")
         if not max_iterations >= 1:
