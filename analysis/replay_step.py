@@ -23,7 +23,7 @@ import numpy as np
 from openmm_rings.errors import ParameterError
 from openmm_rings.minimize import Minimizer
 from openmm_rings.protocol.observe import state_observables
-from openmm_rings.protocol.runner import build_assembly
+from openmm_rings.protocol.prepare import build_assembly
 from openmm_rings.protocol.step import quasistatic_step
 from openmm_rings.results import RunDirectory
 

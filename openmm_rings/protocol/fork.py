@@ -34,13 +34,8 @@ from openmm_rings import io
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import CHECKPOINT_FILE, FORK_FILE, PROTOCOL_FILE
 from openmm_rings.io.rundir import RunRecord
-from openmm_rings.protocol.runner import (
-    Run,
-    adopt_seed,
-    holds_files,
-    load_protocol,
-    protocol_hash,
-)
+from openmm_rings.protocol.prepare import adopt_seed, holds_files, load_protocol, protocol_hash
+from openmm_rings.protocol.runner import Run
 from openmm_rings.protocol.schedule import Cursor
 
 SHARED_SECTIONS = ("system", "initial", "step", "output")

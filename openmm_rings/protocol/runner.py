@@ -17,26 +17,18 @@ point, after the table and trajectory are flushed to disk; a resumed run truncat
 both to the checkpoint and continues, so its outputs equal an uninterrupted run's.
 """
 
-import json
-import threading
-import time
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from openmm_rings import io
 from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
-    GSD_FILE,
     LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
-    STATUS_FILE,
-    TOPOLOGY_FILE,
-    TRAJECTORY_FILE,
 )
 from openmm_rings.io.rundir import is_done, read_fork_origin, read_protocol
 from openmm_rings.minimize import Minimizer
@@ -46,18 +38,14 @@ from openmm_rings.protocol.prepare import (
     build_assembly,
     holds_files,
     load_protocol,
-    protocol_hash,
 )
 from openmm_rings.protocol.progress import Progress
+from openmm_rings.protocol.run_files import STATUS_LOCK, RunFiles
 from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
 from openmm_rings.protocol.step import quasistatic_step
 
-FRAME_VARIABLES = ("density", "step", "cycle", "pressure")
 
-_STATUS_LOCK = threading.RLock()
-"""Held while status.json is written (by the run, or by :meth:`Run.record_stop`)."""
-
-class Run:
+class Run(RunFiles):
     """A protocol bound to a run directory.
 
     Construction validates everything (the protocol, the system, every leg) and
@@ -197,7 +185,7 @@ class Run:
             self._write_failure(state, error)
             raise
         finally:
-            with _STATUS_LOCK:
+            with STATUS_LOCK:
                 self._running = False
             self._state = None
             if state is not None:
@@ -219,7 +207,7 @@ class Run:
         the signal itself (:func:`signal.set_wakeup_fd`); when the main thread gets to
         the handler, :meth:`execute` writes the status again at the step it stopped at.
         """
-        with _STATUS_LOCK:
+        with STATUS_LOCK:
             if self._running:
                 self._write_failure(self._state, reason)
 
@@ -265,37 +253,6 @@ class Run:
             if planned.restarts:
                 self._checkpoint(state)
                 minimizer.restart()
-
-    def create(self):
-        """Start the run directory: the resolved protocol, the topology and empty tables.
-
-        Returns
-        -------
-        observables : openmm_rings.io.ObservablesWriter
-        trajectory : openmm_rings.io.FrameWriters
-            trajectory.nc and trajectory.gsd, fed the same frames.
-        """
-        self._write_description()
-        return self._open_tables()
-
-    def _write_description(self):
-        self.directory.mkdir(parents=True, exist_ok=True)
-        io.atomic_write_text(
-            self.directory / PROTOCOL_FILE, yaml.safe_dump(self.protocol, sort_keys=False)
-        )
-        io.write_topology(self.directory / TOPOLOGY_FILE, self.assembly.ring_sizes)
-
-    def _open_tables(self):
-        observables = io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS)
-        trajectory = io.TrajectoryWriter(
-            self.directory / TRAJECTORY_FILE,
-            self.assembly.n_monomers,
-            extra=FRAME_VARIABLES,
-            title=self.protocol["name"],
-            precise=self.protocol["output"]["precise_frames"],
-        )
-        viewer = io.GsdWriter(self.directory / GSD_FILE, self.assembly.ring_sizes)
-        return observables, io.FrameWriters(trajectory, viewer)
 
     def _begin(self, minimizer):
         # The tables are created only once the initial state exists, so that a run
@@ -349,15 +306,6 @@ class Run:
             "trajectory": self._resume_frames(meta["frames"]),
         }
 
-    def _resume_frames(self, n_frames):
-        writers = [io.TrajectoryWriter.resume(self.directory / TRAJECTORY_FILE, n_frames)]
-        # A run begun before trajectory.gsd existed goes on without one.
-        if (self.directory / GSD_FILE).exists():
-            writers.append(
-                io.GsdWriter.resume(self.directory / GSD_FILE, n_frames, self.assembly.ring_sizes)
-            )
-        return io.FrameWriters(*writers)
-
     def _row(self, cursor, leg, direction, result):
         row = {"step": cursor.step, "cycle": cursor.cycle, "leg": leg, "direction": direction}
         row.update(
@@ -382,19 +330,6 @@ class Run:
             return True
         return self.grid.grid_index(cursor.box_length) in self._frame_points
 
-    @staticmethod
-    def write_frame(trajectory, positions, row):
-        """Append the frame of one observables row (its L, step, cycle, rho and P)."""
-        trajectory.write(
-            positions,
-            row["L"],
-            time=row["step"],
-            density=row["rho"],
-            step=row["step"],
-            cycle=row["cycle"],
-            pressure=row["P"],
-        )
-
     def _checkpoint(self, state):
         rows, _ = state["observables"].flush_and_sync()
         state["trajectory"].sync()
@@ -405,56 +340,3 @@ class Run:
             state["trajectory"].n_frames,
             state["unconverged"],
         )
-
-    def save_checkpoint(self, cursor, positions, rows, frames, unconverged):
-        """Write ``checkpoint.npz`` and a ``running`` status; tables must be on disk first.
-
-        Parameters
-        ----------
-        cursor : Cursor
-            The schedule cursor after the last step taken.
-        positions : ndarray, shape (N, 3)
-            Minimized coordinates of that step, float64, reduced units.
-        rows, frames : int
-            Rows of ``observables.csv`` and frames of ``trajectory.nc`` a resume keeps.
-        unconverged : int
-            Steps so far that missed the force tolerance.
-        """
-        meta = {
-            "cursor": cursor.as_dict(),
-            "rows": rows,
-            "frames": frames,
-            "unconverged": unconverged,
-            "protocol_sha256": self.protocol_hash(),
-        }
-        io.save_checkpoint(
-            self.directory / CHECKPOINT_FILE,
-            {
-                "positions": positions,
-                "ring_sizes": self.assembly.ring_sizes,
-                "ring_K": self.assembly.ring_K,
-            },
-            meta,
-        )
-        self._write_status(cursor, unconverged, "running")
-
-    def protocol_hash(self):
-        """:func:`protocol_hash` of this run's protocol."""
-        return protocol_hash(self.protocol)
-
-    def _write_status(self, cursor, unconverged, status, error=None):
-        summary = {
-            "status": status,
-            "steps": cursor.step,
-            "expected_steps": self.total_steps,
-            "cycles": cursor.cycle,
-            "unconverged_steps": unconverged,
-            "limit_cycles": cursor.converged_cycles,
-            "platform": self.platform,
-            "updated": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-        }
-        if error:
-            summary["error"] = error
-        with _STATUS_LOCK:
-            io.atomic_write_text(self.directory / STATUS_FILE, json.dumps(summary, indent=2))
-        return summary

@@ -1,0 +1,142 @@
+"""The files of a run directory as a run writes them: description, tables, checkpoint, status.
+
+:class:`RunFiles` is the writing half of :class:`openmm_rings.protocol.runner.Run` (which
+inherits it): the resolved protocol and topology, the observables table and the two
+trajectory files (fed the same frames), the atomic checkpoint and ``status.json``. The
+reading half of a run directory is :mod:`openmm_rings.io.rundir`.
+"""
+
+import json
+import threading
+import time
+
+import yaml
+
+from openmm_rings import io
+from openmm_rings.io.layout import (
+    CHECKPOINT_FILE,
+    GSD_FILE,
+    OBSERVABLES_FILE,
+    PROTOCOL_FILE,
+    STATUS_FILE,
+    TOPOLOGY_FILE,
+    TRAJECTORY_FILE,
+)
+from openmm_rings.protocol.observe import COLUMNS
+from openmm_rings.protocol.prepare import protocol_hash
+
+FRAME_VARIABLES = ("density", "step", "cycle", "pressure")
+
+STATUS_LOCK = threading.RLock()
+"""Held while status.json is written (by the run, or by ``Run.record_stop``)."""
+
+
+class RunFiles:
+    """Writers of a run directory's files; needs ``directory``, ``protocol``, ``assembly``,
+    ``platform`` and ``total_steps`` on the instance."""
+
+    def create(self):
+        """Start the run directory: the resolved protocol, the topology and empty tables.
+
+        Returns
+        -------
+        observables : openmm_rings.io.ObservablesWriter
+        trajectory : openmm_rings.io.FrameWriters
+            trajectory.nc and trajectory.gsd, fed the same frames.
+        """
+        self._write_description()
+        return self._open_tables()
+
+    def _write_description(self):
+        self.directory.mkdir(parents=True, exist_ok=True)
+        io.atomic_write_text(
+            self.directory / PROTOCOL_FILE, yaml.safe_dump(self.protocol, sort_keys=False)
+        )
+        io.write_topology(self.directory / TOPOLOGY_FILE, self.assembly.ring_sizes)
+
+    def _open_tables(self):
+        observables = io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS)
+        trajectory = io.TrajectoryWriter(
+            self.directory / TRAJECTORY_FILE,
+            self.assembly.n_monomers,
+            extra=FRAME_VARIABLES,
+            title=self.protocol["name"],
+            precise=self.protocol["output"]["precise_frames"],
+        )
+        viewer = io.GsdWriter(self.directory / GSD_FILE, self.assembly.ring_sizes)
+        return observables, io.FrameWriters(trajectory, viewer)
+
+    def _resume_frames(self, n_frames):
+        writers = [io.TrajectoryWriter.resume(self.directory / TRAJECTORY_FILE, n_frames)]
+        # A run begun before trajectory.gsd existed goes on without one.
+        if (self.directory / GSD_FILE).exists():
+            writers.append(
+                io.GsdWriter.resume(self.directory / GSD_FILE, n_frames, self.assembly.ring_sizes)
+            )
+        return io.FrameWriters(*writers)
+
+    @staticmethod
+    def write_frame(trajectory, positions, row):
+        """Append the frame of one observables row (its L, step, cycle, rho and P)."""
+        trajectory.write(
+            positions,
+            row["L"],
+            time=row["step"],
+            density=row["rho"],
+            step=row["step"],
+            cycle=row["cycle"],
+            pressure=row["P"],
+        )
+
+    def save_checkpoint(self, cursor, positions, rows, frames, unconverged):
+        """Write ``checkpoint.npz`` and a ``running`` status; tables must be on disk first.
+
+        Parameters
+        ----------
+        cursor : Cursor
+            The schedule cursor after the last step taken.
+        positions : ndarray, shape (N, 3)
+            Minimized coordinates of that step, float64, reduced units.
+        rows, frames : int
+            Rows of ``observables.csv`` and frames of ``trajectory.nc`` a resume keeps.
+        unconverged : int
+            Steps so far that missed the force tolerance.
+        """
+        meta = {
+            "cursor": cursor.as_dict(),
+            "rows": rows,
+            "frames": frames,
+            "unconverged": unconverged,
+            "protocol_sha256": self.protocol_hash(),
+        }
+        io.save_checkpoint(
+            self.directory / CHECKPOINT_FILE,
+            {
+                "positions": positions,
+                "ring_sizes": self.assembly.ring_sizes,
+                "ring_K": self.assembly.ring_K,
+            },
+            meta,
+        )
+        self._write_status(cursor, unconverged, "running")
+
+    def protocol_hash(self):
+        """:func:`protocol_hash` of this run's protocol."""
+        return protocol_hash(self.protocol)
+
+    def _write_status(self, cursor, unconverged, status, error=None):
+        summary = {
+            "status": status,
+            "steps": cursor.step,
+            "expected_steps": self.total_steps,
+            "cycles": cursor.cycle,
+            "unconverged_steps": unconverged,
+            "limit_cycles": cursor.converged_cycles,
+            "platform": self.platform,
+            "updated": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        }
+        if error:
+            summary["error"] = error
+        with STATUS_LOCK:
+            io.atomic_write_text(self.directory / STATUS_FILE, json.dumps(summary, indent=2))
+        return summary
