@@ -5,6 +5,25 @@ passes it to every writer it holds; they share one interface (``write``, ``sync`
 ``close``, ``n_frames``), so adding a format is one writer and one line here.
 """
 
+import numpy as np
+
+
+def checked_frame(positions, box_length, n_atoms):
+    """A frame's positions as float64 (n_atoms, 3) and L as float, or ValueError.
+
+    Shared by the trajectory writers (NetCDF and GSD): the shape, finite positions, and
+    a finite L > 0.
+    """
+    positions = np.asarray(positions, dtype=np.float64)
+    if positions.shape != (n_atoms, 3):
+        raise ValueError(f"positions must have shape ({n_atoms}, 3), got {positions.shape}")
+    if not np.all(np.isfinite(positions)):
+        raise ValueError("positions contain NaN or infinite values")
+    box_length = float(box_length)
+    if not (np.isfinite(box_length) and box_length > 0):
+        raise ValueError(f"box_length must be finite and > 0, got {box_length}")
+    return positions, box_length
+
 
 class FrameWriters:
     """Writers fed the same frames.

@@ -36,6 +36,7 @@ import numpy as np
 
 from openmm_rings.geometry import wrap
 from openmm_rings.io.atomic import fsync_path, replacing
+from openmm_rings.io.frames import checked_frame
 from openmm_rings.io.psf import ring_bonds
 
 LOG_PREFIX = "openmm_rings/"
@@ -126,16 +127,7 @@ class GsdWriter:
         **scalars
             Per-frame scalars, stored as ``log/openmm_rings/<name>``.
         """
-        positions = np.asarray(positions, dtype=np.float64)
-        if positions.shape != (self.n_atoms, 3):
-            raise ValueError(
-                f"positions must have shape ({self.n_atoms}, 3), got {positions.shape}"
-            )
-        if not np.all(np.isfinite(positions)):
-            raise ValueError("positions contain NaN or infinite values")
-        box_length = float(box_length)
-        if not (np.isfinite(box_length) and box_length > 0):
-            raise ValueError(f"box_length must be finite and > 0, got {box_length}")
+        positions, box_length = checked_frame(positions, box_length, self.n_atoms)
         frame = gsd.hoomd.Frame()
         frame.configuration.step = int(time)
         frame.configuration.dimensions = 2

@@ -38,6 +38,7 @@ import numpy as np
 
 from openmm_rings.geometry import wrap
 from openmm_rings.io.atomic import fsync_path, replacing
+from openmm_rings.io.frames import checked_frame
 from openmm_rings.system import BOX_HEIGHT
 
 FORMAT = "NETCDF3_64BIT_OFFSET"
@@ -199,16 +200,7 @@ class TrajectoryWriter:
             On a wrong shape, non-finite positions, L <= 0, missing or unexpected
             scalars (all are named), or a non-integral value for an int32 variable.
         """
-        positions = np.asarray(positions, dtype=np.float64)
-        if positions.shape != (self.n_atoms, 3):
-            raise ValueError(
-                f"positions must have shape ({self.n_atoms}, 3), got {positions.shape}"
-            )
-        if not np.all(np.isfinite(positions)):
-            raise ValueError("positions contain NaN or infinite values")
-        box_length = float(box_length)
-        if not (np.isfinite(box_length) and box_length > 0):
-            raise ValueError(f"box_length must be finite and > 0, got {box_length}")
+        positions, box_length = checked_frame(positions, box_length, self.n_atoms)
         missing = [name for name in self.extra if name not in scalars]
         unexpected = [name for name in scalars if name not in self.extra]
         if missing or unexpected:
