@@ -111,9 +111,11 @@ def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finish
     table = out / "observables.csv"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
-        if table.exists() and table.read_text().count("\n") > 20:
+        # Past the first checkpoint (step 4), with most of the 53 steps still to go: a
+        # tiny step takes milliseconds, so waiting for many rows races the run's end.
+        if table.exists() and table.read_text().count("\n") > 6:
             break
-        time.sleep(0.02)
+        time.sleep(0.005)
     os.kill(process.pid, signum)
     _, stderr = process.communicate()
     killed_rows = table.read_text().count("\n") - 1
