@@ -43,10 +43,10 @@ def _kill_a_busy_worker(client, directory, stop):
             for key in keys:
                 name = key.split("-", 2)[2]
                 table = directory / name / "observables.csv"
-                if table.exists() and table.read_text().count("\n") > 12:
+                if table.exists() and table.read_text().count("\n") > 5:  # past step 3
                     os.kill(pids[worker], signal.SIGKILL)
                     return name
-        time.sleep(0.05)
+        time.sleep(0.01)
     return None
 
 
