@@ -148,7 +148,8 @@ def zero_modes(topology, constants, positions, box_length, matrix=None, toleranc
         Orthonormal columns (disjoint supports, or orthogonal within a cluster).
     """
     xy = wrap(np.asarray(positions, dtype=float)[:, :2], box_length)
-    labels = ring_clusters(topology, constants, xy, box_length)
+    pairs, graph = _contact_graph(topology, constants, xy, box_length)
+    labels = connected_components(graph, directed=False)[1]
     monomer_label = labels[topology.ring_index]
     rows, cols, values = [], [], []
     rotations = []
@@ -159,7 +160,7 @@ def zero_modes(topology, constants, positions, box_length, matrix=None, toleranc
         cols.append(np.full(2 * len(monomers), len(rows) - 1))
         values.append((vectors / np.linalg.norm(vectors)).ravel())
 
-    whole = _unwrapped_clusters(topology, constants, xy, box_length)
+    whole = _unwrapped_clusters(topology, xy, box_length, pairs, graph)
     for label in range(labels.max() + 1):
         members = np.flatnonzero(monomer_label == label)
         for axis in range(2):
@@ -180,15 +181,15 @@ def zero_modes(topology, constants, positions, box_length, matrix=None, toleranc
     return modes[:, np.flatnonzero(keep)]
 
 
-def _unwrapped_clusters(topology, constants, xy, box_length):
-    """Coordinates with every cluster made whole, shape (N, 2).
+def _unwrapped_clusters(topology, xy, box_length, pairs, graph):
+    """Coordinates with every cluster made whole, shape (N, 2); ``pairs`` and ``graph``
+    as :func:`_contact_graph` returns them.
 
     Rings are made whole bond by bond (:func:`openmm_rings.analysis.unwrap_rings`); then
     each ring is shifted by whole box lengths so that one contact with the ring it was
     reached from (breadth first over the ring contact graph) is at minimum image.
     """
     whole = unwrap_rings(xy, topology.ring_index, box_length)
-    pairs, graph = _contact_graph(topology, constants, xy, box_length)
     if len(pairs) == 0:
         return whole
     ring, n = topology.ring_index, topology.n_rings

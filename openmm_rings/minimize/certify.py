@@ -18,14 +18,14 @@ s' that makes H + s' I positive definite): x -> x + t v, the sign making the for
 work non-negative, t doubled while the energy falls.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse.linalg as sla
 
 from openmm_rings.errors import BondBrokenError
 from openmm_rings.geometry import wrap
-from openmm_rings.hessian import hessian, zero_modes
+from openmm_rings.hessian import zero_modes
 from openmm_rings.minimize.factor import SymmetricFactor
 
 
@@ -43,12 +43,15 @@ class Certificate:
         Lowest eigenvalue apart from the exact zero modes (NaN when not computed).
     tolerance : float
         tol = rtol x stiffest scale (reduced energy / length^2).
+    hessian : scipy.sparse.csr_matrix
+        The Hessian it was read from (an escape starts from it).
     """
 
     minimum: bool
     negative: int
     lambda_min: float
     tolerance: float
+    hessian: object = field(repr=False)
 
 
 class Certifier:
@@ -70,13 +73,9 @@ class Certifier:
         self.rtol = float(rtol)
         self.spectrum = bool(spectrum)
 
-    def _hessian(self, positions, box_length):
-        asm = self.assembly
-        return hessian(asm.topology, asm.constants, positions, box_length)
-
     def certify(self, positions, box_length):
         """The :class:`Certificate` of ``positions`` (N, 3) in a box of side ``box_length``."""
-        h = self._hessian(positions, box_length)
+        h = self.assembly.hessian(positions, box_length)
         tol = self.rtol * h.diagonal().max()
         factor = SymmetricFactor(h, tol)
         negative = factor.negative
@@ -85,7 +84,7 @@ class Certifier:
         lam = float("nan")
         if self.spectrum and negative == 0:
             lam = self._lowest(h, positions, box_length, factor, tol)
-        return Certificate(negative == 0, negative, lam, tol)
+        return Certificate(negative == 0, negative, lam, tol, h)
 
     def _lowest(self, h, positions, box_length, factor, shift, vector=False):
         """Lowest eigenvalue off the zero modes, by shift-invert with ``factor`` (H + shift I)."""
@@ -106,7 +105,7 @@ class Certifier:
         value = 1.0 / theta[0] - shift
         return (value, vec[:, 0]) if vector else value
 
-    def escape(self, positions, evaluation, box_length):
+    def escape(self, positions, evaluation, box_length, certificate):
         """Displace a saddle along its lowest eigenvector to lower energy.
 
         Parameters
@@ -114,6 +113,8 @@ class Certifier:
         positions : ndarray, shape (N, 3)
         evaluation : openmm_rings.reference.Evaluation
         box_length : float
+        certificate : Certificate
+            The saddle's (its Hessian is reused).
 
         Returns
         -------
@@ -122,7 +123,7 @@ class Certifier:
         lowest : float
             The eigenvalue along which it moved.
         """
-        h = self._hessian(positions, box_length)
+        h = certificate.hessian
         scale = h.diagonal().max()
         shift = self.rtol * scale
         while True:

@@ -155,7 +155,7 @@ class Minimizer:
                 reason = f"saddle ({certificate.negative} negative modes) after {escapes} escapes"
                 break
             t0 = time.perf_counter()
-            x, _ = self.certifier.escape(x, ev, box_length)
+            x, _ = self.certifier.escape(x, ev, box_length, certificate)
             work.times["certify"] += time.perf_counter() - t0
             escapes += 1
         converged = bool(ev.fnorm < ftol and certificate is not None and certificate.minimum)

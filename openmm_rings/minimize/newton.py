@@ -30,7 +30,6 @@ import numpy as np
 
 from openmm_rings.errors import BondBrokenError
 from openmm_rings.geometry import wrap
-from openmm_rings.hessian import hessian
 from openmm_rings.minimize.factor import SymmetricFactor
 
 CONVERGED, STALLED, INDEFINITE, BUDGET = "converged", "no step accepted", "not descent", "budget"
@@ -123,7 +122,7 @@ class NewtonPolish:
             if since == self.patience:
                 return stop(STALLED)
             if h is None:
-                h = hessian(asm.topology, asm.constants, x, box_length)
+                h = asm.hessian(x, box_length)
                 scale = h.diagonal().max()
             factor = SymmetricFactor(h, mu * scale)
             solves += 1
