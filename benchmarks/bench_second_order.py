@@ -123,8 +123,8 @@ def main(argv=None):
         from lammps_rings import ensure_library_path
 
         ensure_library_path()
-    from openmm_rings.geometry import wrap
     from openmm_rings.minimize import Minimizer
+    from openmm_rings.protocol.step import rescale
 
     assembly, positions, lengths, chain_alpha = load_chain(args.run)
     first, last = 1, len(lengths) - 1
@@ -147,8 +147,7 @@ def main(argv=None):
             previous, old, new = positions[k - 1], float(lengths[k - 1]), float(lengths[k])
         else:
             new = old * args.alpha
-        start = np.zeros_like(previous)
-        start[:, :2] = wrap(previous[:, :2] * (new / old), new)
+        start = rescale(previous, assembly.ring_index, old, new, "affine")
         results = {}
         for name, minimizer in engines.items():
             minimizer.restart()

@@ -55,6 +55,8 @@ def tiled(k, seed=1):
 
 
 def affine(positions, old, new):
+    """Affine remap into the box of side ``new`` (protocol.step.rescale's; the protocol
+    package is not imported here: it needs netCDF4, which the GPU image lacks)."""
     out = np.zeros_like(positions)
     out[:, :2] = (positions[:, :2] * (new / old)) % new
     return out
