@@ -171,6 +171,11 @@ class Assembly:
         length = self.box_length if box_length is None else box_length
         return build_system(self.topology, self.constants, length, energy_scale)
 
+    def _state(self, positions, box_length):
+        """The given configuration, or the stored one where an argument is None."""
+        return (self.positions if positions is None else positions,
+                self.box_length if box_length is None else box_length)
+
     def evaluate(self, positions=None, box_length=None):
         """Energy, forces, pressure and monomer virial in double precision (numpy).
 
@@ -184,8 +189,7 @@ class Assembly:
         -------
         openmm_rings.reference.Evaluation
         """
-        positions = self.positions if positions is None else positions
-        length = self.box_length if box_length is None else box_length
+        positions, length = self._state(positions, box_length)
         return reference.evaluate(self.topology, self.constants, positions, length)
 
     def hessian(self, positions=None, box_length=None):
@@ -202,8 +206,7 @@ class Assembly:
         scipy.sparse.csr_matrix, shape (2N, 2N)
             Ordered (x_0, y_0, x_1, ...), reduced units (:mod:`openmm_rings.hessian`).
         """
-        positions = self.positions if positions is None else positions
-        length = self.box_length if box_length is None else box_length
+        positions, length = self._state(positions, box_length)
         return hessian.hessian(self.topology, self.constants, positions, length)
 
     def evaluate_openmm(self, positions=None, box_length=None, platform_name="Reference"):
@@ -220,8 +223,7 @@ class Assembly:
         -------
         openmm_rings.platform.PlatformEvaluation
         """
-        positions = self.positions if positions is None else positions
-        length = self.box_length if box_length is None else box_length
+        positions, length = self._state(positions, box_length)
         context = platform.create_context(self.to_openmm(length), platform=platform_name)
         platform.set_configuration(context, wrap(positions, length) * [1, 1, 0], length)
         return platform.read_evaluation(context)
