@@ -43,7 +43,26 @@ def hessian(topology, constants, positions, box_length):
     openmm_rings.BondBrokenError
         If any bond is at or beyond R_F.
     """
-    pair, bond, angle = reference.terms(topology, constants, positions, box_length)
+    rows, cols, blocks = block_contributions(
+        *reference.terms(topology, constants, positions, box_length))
+    return _summed_blocks(rows, cols, blocks, topology.n_monomers)
+
+
+def block_contributions(pair, bond, angle):
+    """Every term's 2 x 2 Hessian blocks and the monomer pair (row, col) each adds to.
+
+    Parameters
+    ----------
+    pair, bond : openmm_rings.potential.CentralTerms
+    angle : openmm_rings.potential.bending.AngleTerms
+
+    Returns
+    -------
+    rows, cols : ndarray of int, shape (B,)
+    blocks : ndarray, shape (B, 2, 2)
+        Unsummed: a monomer pair appears once per term that couples it. The order of
+        the blocks depends only on the terms' pair, bond and angle lists.
+    """
     rows, cols, blocks = [], [], []
     for term in (pair, bond):
         h = term.hessian_blocks()
@@ -55,8 +74,7 @@ def hessian(topology, constants, positions, box_length):
         rows.append(angle.angles[:, a])
         cols.append(angle.angles[:, b])
         blocks.append(block)
-    return _summed_blocks(np.concatenate(rows), np.concatenate(cols),
-                          np.concatenate(blocks), topology.n_monomers)
+    return np.concatenate(rows), np.concatenate(cols), np.concatenate(blocks)
 
 
 def _summed_blocks(rows, cols, blocks, n):

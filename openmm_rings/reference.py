@@ -81,7 +81,7 @@ def pair_terms(positions, box_length, constants):
     return pairs, d
 
 
-def terms(topology, constants, positions, box_length):
+def terms(topology, constants, positions, box_length, pairs=None):
     """Every interaction of one configuration, evaluated per term in double precision.
 
     Parameters
@@ -91,11 +91,16 @@ def terms(topology, constants, positions, box_length):
     positions : ndarray, shape (N, 3) or (N, 2)
         Monomer coordinates (reduced units); need not be wrapped.
     box_length : float
+    pairs : ndarray of int, shape (M, 2), optional
+        Candidate WCA pairs, a superset of those within the cutoff (a Verlet list; WCA
+        is exactly zero past the cutoff); by default the pairs within the cutoff are
+        found with a periodic KD-tree.
 
     Returns
     -------
     pair : openmm_rings.potential.CentralTerms
-        WCA on every pair within the cutoff (bonded neighbours included).
+        WCA on every pair within the cutoff (bonded neighbours included), or on every
+        candidate of ``pairs``.
     bond : openmm_rings.potential.CentralTerms
         FENE on every bond.
     angle : openmm_rings.potential.bending.AngleTerms
@@ -110,7 +115,10 @@ def terms(topology, constants, positions, box_length):
     if len(xy) != topology.n_monomers:
         raise ValueError(f"positions has {len(xy)} rows, the topology {topology.n_monomers}"
                          " monomers")
-    pairs, d = pair_terms(xy, box_length, constants)
+    if pairs is None:
+        pairs, d = pair_terms(xy, box_length, constants)
+    else:
+        d = minimum_image(xy[pairs[:, 0]] - xy[pairs[:, 1]], box_length)
     pair = CentralTerms.evaluate(wca, pairs, d, constants)
     bonds = topology.bonds
     d = minimum_image(xy[bonds[:, 0]] - xy[bonds[:, 1]], box_length)
@@ -125,7 +133,7 @@ def terms(topology, constants, positions, box_length):
     return pair, bond, angle
 
 
-def evaluate(topology, constants, positions, box_length):
+def evaluate(topology, constants, positions, box_length, pairs=None):
     """Evaluate the model on one configuration in double precision.
 
     Parameters
@@ -139,6 +147,8 @@ def evaluate(topology, constants, positions, box_length):
         wrapped into the box.
     box_length : float
         Side L of the periodic square box.
+    pairs : ndarray of int, shape (M, 2), optional
+        Candidate WCA pairs (see :func:`terms`).
 
     Returns
     -------
@@ -149,7 +159,7 @@ def evaluate(topology, constants, positions, box_length):
     BondBrokenError
         If any bond is at or beyond R_F, where FENE diverges.
     """
-    pair, bond, angle = terms(topology, constants, positions, box_length)
+    pair, bond, angle = terms(topology, constants, positions, box_length, pairs)
     n = topology.n_monomers
     forces = np.zeros((n, 2))
     w_monomer = np.zeros(n)

@@ -3,10 +3,12 @@
 One :meth:`Minimizer.minimize` call, as stages (each one module, one interface):
 
 1. **device** (:mod:`.device`): FIRE (or CG, or OpenMM's LocalEnergyMinimizer) on the
-   OpenMM platform, to the switch norm |F|_2 < ``switch`` (to ``ftol`` without a polish);
-2. **polish** (:mod:`.newton`): Newton steps with the exact sparse Hessian to ``ftol``;
-   when it stalls (no step lowers |F|), the device phase takes over again to a tenth of
-   the norm the polish reached, then the polish again;
+   OpenMM platform, to the switch norm |F|_2 < ``switch`` (to ``ftol`` without a
+   second-order stage; skipped where the switch norm is infinite);
+2. **second order** (``polish``), with the exact sparse Hessian to ``ftol``: either
+   trust-region Newton from the affine start (:mod:`.trust`, ``"trust"``), or a Newton
+   polish from |F| < 1e-3 (:mod:`.newton`, ``"newton"``); when it stalls, the device
+   phase takes over again to a tenth of the norm the stage reached, then the stage again;
 3. **certify** (:mod:`.certify`): the Hessian's inertia decides minimum or saddle; a
    saddle is escaped along its lowest eigenvector and the pipeline runs again from
    step 1 (at most ``escapes`` times); a minimum gets its ``lambda_min``.
@@ -29,9 +31,21 @@ from openmm_rings.minimize.device import METHODS, DevicePhase
 from openmm_rings.minimize.newton import CONVERGED as POLISHED
 from openmm_rings.minimize.newton import NewtonPolish
 from openmm_rings.minimize.result import MinimizationResult
+from openmm_rings.minimize.trust import TrustRegionNewton
 
-POLISHES = ("newton", "none")
-"""Polish stages: Newton on the exact Hessian, or none (device phase alone)."""
+POLISHES = ("auto", "trust", "newton", "none")
+"""Second-order stages: chosen by size and platform, trust-region Newton from the start,
+a Newton polish after the device phase, or none (device phase alone)."""
+
+SWITCH = {"trust": float("inf"), "newton": 1e-3}
+"""Default switch norm of each second-order stage."""
+
+TRUST_UP_TO = 20000
+"""``polish="auto"`` takes ``"trust"`` up to this many monomers unless the platform is
+CUDA, and ``"newton"`` otherwise (benchmarks/RESULTS.md, "Trust-region Newton"): a
+trust-region step costs a factorization, about 6 ms at 2,500 monomers and growing
+faster than N, against a FIRE iteration's 0.5-2 ms on the CPU's OpenCL; a GPU's FIRE
+iteration is far cheaper, so the device phase keeps the decades it is good at."""
 
 _MAX_ROUNDS = 12
 """Device <-> polish hand-overs per pipeline pass."""
@@ -47,9 +61,12 @@ class Minimizer:
     method : str
         Device method: ``"fire"`` (default), ``"cg"`` or ``"local"`` (:data:`METHODS`).
     polish : str or None
-        ``"newton"`` (default) or ``"none"`` (:data:`POLISHES`; None means ``"none"``).
-    switch : float
-        Force norm at which the device phase hands over to the polish (reduced units).
+        ``"auto"`` (default: :data:`TRUST_UP_TO`), ``"trust"``, ``"newton"`` or ``"none"``
+        (:data:`POLISHES`; None means ``"none"``).
+    switch : float, optional
+        Force norm at which the device phase hands over to the second-order stage
+        (reduced units; default :data:`SWITCH` of the stage; ``inf``: no device phase
+        before the stage).
     platform : str, optional
         OpenMM platform name; the fastest double-precision one by default
         (:func:`openmm_rings.platform.select_platform`).
@@ -68,8 +85,9 @@ class Minimizer:
         Device target halvings after the float64 re-measurement disagrees.
     fallback : str, optional
         Device method that continues when ``method`` spends its budget.
-    max_solves : int
-        Newton steps per polish call.
+    max_solves : int, optional
+        Factorizations per call of the second-order stage (default 5,000 for
+        ``"trust"``, 30 for ``"newton"``).
     certify_rtol : float
         Saddle tolerance relative to the stiffest scale (:mod:`.certify`).
     lambda_min : bool
@@ -80,9 +98,9 @@ class Minimizer:
         Passed to the device method's class (e.g. ``dt_max`` for FIRE).
     """
 
-    def __init__(self, assembly, method="fire", polish="newton", switch=1e-3, platform=None,
+    def __init__(self, assembly, method="fire", polish="auto", switch=None, platform=None,
                  energy_scale=None, pair_list=None, skin=0.5, segment=8, max_iterations=100000,
-                 refinements=3, fallback=None, max_solves=30, certify_rtol=1e-8,
+                 refinements=3, fallback=None, max_solves=None, certify_rtol=1e-8,
                  lambda_min=True, escapes=3, **method_options):
         if fallback is not None and fallback not in METHODS:
             raise ParameterError("fallback", f"must be one of {sorted(METHODS)} or None")
@@ -91,7 +109,7 @@ class Minimizer:
             raise ParameterError("polish", f"must be one of {list(POLISHES)}, got {polish!r}")
         if not max_iterations >= 1:
             raise ParameterError("max_iterations", f"must be >= 1, got {max_iterations}")
-        if not switch > 0:
+        if switch is not None and not switch > 0:
             raise ParameterError("switch", f"must be > 0, got {switch}")
         self.assembly = assembly
         self.device = DevicePhase(assembly, method, platform, energy_scale, pair_list, skin,
@@ -99,9 +117,12 @@ class Minimizer:
         self.platform_name = self.device.platform_name
         self.energy_scale = self.device.energy_scale
         self.method_name = method
-        self.polish = NewtonPolish(assembly, max_solves) if polish == "newton" else None
+        if polish == "auto":
+            small = assembly.n_monomers <= TRUST_UP_TO
+            polish = "trust" if small and self.platform_name != "CUDA" else "newton"
+        self.polish = _second_order(polish, assembly, max_solves)
         self.certifier = Certifier(assembly, certify_rtol, lambda_min)
-        self.switch = float(switch)
+        self.switch = float(SWITCH.get(polish, 0.0) if switch is None else switch)
         self.max_iterations = int(max_iterations)
         self.escapes = int(escapes)
         self._fallback_method = fallback
@@ -139,7 +160,8 @@ class Minimizer:
         start = time.perf_counter()
         box_length, ftol = float(box_length), float(ftol)
         x = _checked_positions(positions, self.assembly.n_monomers, box_length)
-        work = _Work(self.platform_name, self.method_name)
+        work = _Work(self.platform_name, self.method_name,
+                     None if self.polish is None else self.polish.name)
         escapes = 0
         while True:
             x, ev, reason = self._descend(x, box_length, ftol, work)
@@ -170,10 +192,15 @@ class Minimizer:
         target = self.switch if self.polish is not None else ftol
         for round_ in range(_MAX_ROUNDS + 1):
             last = self.polish is None or round_ == _MAX_ROUNDS
-            outcome = self._device_run(x, box_length, ftol if last else max(target, ftol), work)
-            x, ev, reason = outcome.positions, outcome.evaluation, outcome.reason
-            if last or not outcome.reached:
-                return x, ev, reason
+            if last or np.isfinite(target):
+                outcome = self._device_run(x, box_length, ftol if last else max(target, ftol),
+                                           work)
+                x, ev, reason = outcome.positions, outcome.evaluation, outcome.reason
+                if last or not outcome.reached:
+                    return x, ev, reason
+            else:  # the second-order stage from the start
+                ev = self.assembly.evaluate(x, box_length)
+                work.float64_evaluations += 1
             handed = ev.fnorm
             t0 = time.perf_counter()
             polished = self.polish.run(x, ev, box_length, ftol)
@@ -206,6 +233,8 @@ class Minimizer:
         """Make the next minimization start as a new Minimizer's would (see
         :meth:`.device.DevicePhase.restart`): resumed runs stay bit-identical."""
         self.device.restart()
+        if self.polish is not None:
+            self.polish.restart()
         if self._fallback is not None:
             self._fallback.restart()
 
@@ -213,9 +242,10 @@ class Minimizer:
 class _Work:
     """Counters of one minimization, summed over its stages."""
 
-    def __init__(self, platform, method):
+    def __init__(self, platform, method, polish):
         self.platform = platform
-        self.methods = [method]
+        self.method, self.polish = method, polish
+        self.methods = []
         self.primary_iterations = self.fallback_iterations = 0
         self.iterations = self.force_evaluations = self.refinements = self.builds = 0
         self.solves = self.float64_evaluations = 0
@@ -225,10 +255,11 @@ class _Work:
     def add(self, outcome, primary, method=None):
         if primary:
             self.primary_iterations += outcome.iterations
+            method = self.method
         else:
             self.fallback_iterations += outcome.iterations
-            if method not in self.methods:
-                self.methods.append(method)
+        if method not in self.methods:
+            self.methods.append(method)
         self.iterations += outcome.iterations
         self.force_evaluations += outcome.force_evaluations
         self.refinements += outcome.refinements
@@ -236,7 +267,8 @@ class _Work:
         self.device_fnorm = outcome.device_fnorm
 
     def result(self, x, box_length, ev, ftol, converged, reason, certificate, escapes, wall):
-        method = "+".join(self.methods) + ("+newton" if self.solves else "")
+        stages = self.methods + ([self.polish] if self.solves else [])
+        method = "+".join(stages) or self.method
         return MinimizationResult(
             positions=x, box_length=box_length, fnorm=ev.fnorm, converged=converged, ftol=ftol,
             iterations=self.iterations, force_evaluations=self.force_evaluations,
@@ -246,6 +278,14 @@ class _Work:
             escapes=escapes, minimum=None if certificate is None else certificate.minimum,
             lambda_min=float("nan") if certificate is None else certificate.lambda_min,
             stage_times=dict(self.times))
+
+
+def _second_order(polish, assembly, max_solves):
+    """The second-order stage named ``polish`` (None for ``"none"``)."""
+    if polish == "none":
+        return None
+    stage = {"trust": TrustRegionNewton, "newton": NewtonPolish}[polish]
+    return stage(assembly) if max_solves is None else stage(assembly, max_solves)
 
 
 def _checked_positions(positions, n_monomers, box_length):

@@ -89,6 +89,9 @@ class NewtonPolish:
         self.max_step = float(max_step)
         self.patience = int(patience)
 
+    def restart(self):
+        """Nothing to forget: every call assembles its Hessian anew."""
+
     def run(self, positions, evaluation, box_length, ftol):
         """Polish from ``positions`` (whose float64 ``evaluation`` is given).
 

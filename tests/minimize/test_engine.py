@@ -17,7 +17,7 @@ def test_reaches_tolerance(overlapping, platform_name, method):
     """
     assembly, positions, length = overlapping
     result = minimize(assembly, positions, length, ftol=FTOL, method=method,
-                      platform=platform_name)
+                      platform=platform_name, polish="newton")
     check = assembly.evaluate(result.positions, length)
     assert result.converged and result.stop_reason == "converged"
     assert check.fnorm < FTOL
@@ -33,7 +33,7 @@ def test_jammed_quench(jammed, platform_name, method):
     """A nudged packing at P ~ 0.8 converges; z stays exactly 0; positions in [0, L)."""
     assembly, positions, length = jammed
     result = minimize(assembly, positions, length, ftol=FTOL, method=method,
-                      platform=platform_name, skin=1.5)
+                      platform=platform_name, skin=1.5, polish="newton")
     assert result.converged and assembly.evaluate(result.positions, length).fnorm < FTOL
     assert result.pressure > 0.1
     assert np.all(result.positions[:, 2] == 0.0)
@@ -43,8 +43,8 @@ def test_jammed_quench(jammed, platform_name, method):
 
 @pytest.mark.parametrize("method", ["fire", "cg"])
 def test_quasistatic_step(jammed_minimum, step, platform_name, method):
-    """One step L -> 0.999 L from a jammed minimum: every method, with and without the
-    Newton polish, reaches the minimum Reference FIRE alone reaches.
+    """One step L -> 0.999 L from a jammed minimum: every method, with the trust-region
+    stage, the Newton polish or neither, reaches the minimum Reference FIRE alone reaches.
 
     Tolerance: energy 1e-10 relative and pressure 1e-6 relative to FIRE alone (|F| < 1e-7
     against stiffnesses ~1e3 pins the positions far more tightly than that).
@@ -53,11 +53,11 @@ def test_quasistatic_step(jammed_minimum, step, platform_name, method):
     start, new_length = step(positions, length, 0.999)
     reference = minimize(assembly, start, new_length, platform="Reference", polish="none")
     assert reference.converged and reference.newton_solves == 0
-    for polish in ("newton", "none"):
+    for polish in ("trust", "newton", "none"):
         result = minimize(assembly, start, new_length, method=method, platform=platform_name,
                           polish=polish)
         assert result.converged and result.minimum
-        assert (result.newton_solves > 0) == (polish == "newton")
+        assert (result.newton_solves > 0) == (polish != "none")
         assert result.energy == pytest.approx(reference.energy, rel=1e-10)
         assert result.pressure == pytest.approx(reference.pressure, rel=1e-6)
     assert np.all(result.positions[:, 2] == 0.0)
@@ -68,7 +68,7 @@ def test_budget_reported_not_converged(overlapping, platform_name, method):
     """A tiny iteration budget gives converged=False, never a silent pass."""
     assembly, positions, length = overlapping
     result = minimize(assembly, positions, length, method=method, platform=platform_name,
-                      max_iterations=5)
+                      max_iterations=5, polish="newton")
     assert not result.converged
     assert result.iterations == 5
     assert result.stop_reason == "iteration budget spent"

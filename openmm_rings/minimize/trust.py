@@ -1,0 +1,166 @@
+"""The trust-region stage: damped Newton on the exact Hessian from the affine start.
+
+Right after an affine step the compressed rings sit on negative curvature, and the
+decades from |F| ~ 1e-1 to 1e-3, where they re-expand, take FIRE tens of thousands of
+iterations (benchmarks/RESULTS.md). This stage takes them with Levenberg-Marquardt
+steps on the exact sparse Hessian instead, from wherever it is handed the state (by
+default the start of the step):
+
+    (H + mu s I) p = -g,        s = max diag H,
+
+with mu raised fourfold until the factorization has no negative pivot (so H + mu s I is
+positive definite and p a descent direction whatever the curvature) and until no
+monomer moves more than ``max_step``. The step is accepted on the ratio of the actual to
+the predicted energy change, rho = dU / (g . p + p . H p / 2) > 1e-3, and mu follows
+Nielsen's rule (mu x max(1/3, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, ...
+after rejected ones): a trust region in the metric of H + mu s I. Contacts entering and
+leaving the WCA cutoff, where H jumps, are what the rejections catch. Where the predicted
+change falls below the energy's rounding (|F| below ~1e-4) a step is accepted when |F|
+falls and the energy does not rise beyond rounding, as in :mod:`.newton`.
+
+Each step costs one Hessian, one or more numeric refactorizations on a pattern fixed per
+Verlet build (:class:`.verlet_model.VerletModel`, :class:`.factor.PatternFactor`) and one
+float64 evaluation, about 6 ms at 2,500 monomers on one core. Its result is re-measured
+by :meth:`openmm_rings.Assembly.evaluate` (its own pair search) before it is returned.
+Like any Newton method it can end on a saddle with negative eigenvalues smaller than
+mu s: the certification stage (:mod:`.certify`) decides.
+"""
+
+import numpy as np
+
+from openmm_rings.errors import BondBrokenError
+from openmm_rings.geometry import wrap
+from openmm_rings.minimize.factor import PatternFactor
+from openmm_rings.minimize.newton import BUDGET, CONVERGED, STALLED, PolishOutcome
+from openmm_rings.minimize.verlet_model import VerletModel
+
+
+class TrustRegionNewton:
+    """Trust-region (Levenberg-Marquardt) Newton steps until |F|_2 < ftol.
+
+    Parameters
+    ----------
+    assembly : openmm_rings.Assembly
+    max_solves : int
+        Factorizations per call; the stage hands back to the device phase when spent.
+    shift : float
+        Initial damping mu, relative to the stiffest scale s.
+    max_shift : float
+        Largest damping: beyond it no step is accepted (steepest descent with steps
+        below rounding) and the stage hands back.
+    max_step : float
+        Largest displacement of one monomer in one step (reduced length).
+    skin : float
+        Verlet skin of the stage's model (:class:`.verlet_model.VerletModel`).
+    """
+
+    name = "trust"
+
+    def __init__(self, assembly, max_solves=5000, shift=1e-4, max_shift=1e6, max_step=0.3,
+                 skin=0.5):
+        self.assembly = assembly
+        self.max_solves = int(max_solves)
+        self.shift = float(shift)
+        self.max_shift = float(max_shift)
+        self.max_step = float(max_step)
+        self.skin = float(skin)
+        self.restart()
+
+    def restart(self):
+        """Forget the Verlet list and the factorization's ordering: the next call runs as
+        a new stage's would (rounding-level differences in the candidate list's sums
+        would otherwise make a resumed run differ in the last bits)."""
+        self.model = VerletModel(self.assembly, self.skin)
+        self._factor = PatternFactor()
+
+    def run(self, positions, evaluation, box_length, ftol):
+        """Minimize from ``positions`` (whose float64 ``evaluation`` is given).
+
+        Parameters
+        ----------
+        positions : ndarray, shape (N, 3)
+            Wrapped, z = 0.
+        evaluation : openmm_rings.reference.Evaluation
+        box_length : float
+        ftol : float
+
+        Returns
+        -------
+        openmm_rings.minimize.newton.PolishOutcome
+            When not converged, the state of lowest energy the stage reached.
+        """
+        asm, model = self.assembly, self.model
+        x, ev = positions, evaluation
+        solves = evaluations = 0
+        mu, nu = self.shift, 2.0
+        noise_floor = 1e-13 * asm.n_monomers
+        upper = None
+        reason = CONVERGED
+        while ev.fnorm >= ftol:
+            if solves >= self.max_solves:
+                reason = BUDGET
+                break
+            if mu > self.max_shift:
+                reason = STALLED
+                break
+            if upper is None:
+                upper = model.upper_hessian(x, box_length)
+                diagonal, pattern = model.diagonal_slots(), model.pattern
+                scale = upper.data[diagonal].max()
+            self._factor.factor(upper, mu * scale, diagonal, pattern)
+            solves += 1
+            if self._factor.negative != 0 or self._factor.singular:
+                mu *= 4.0
+                continue
+            g = -ev.forces[:, :2]
+            g = (g - g.mean(axis=0)).ravel()  # the total force is zero analytically
+            p = -self._factor.solve(g)
+            step = p.reshape(-1, 2)
+            if np.max(np.sum(step * step, axis=1)) > self.max_step**2:
+                mu *= 4.0
+                continue
+            predicted = g @ p + 0.5 * _quadratic(upper, diagonal, p)
+            trial = self._trial(x, step, box_length)
+            evaluations += 1
+            noise = noise_floor + 1e-13 * abs(ev.energy)
+            accepted, rho = _accept(ev, trial, predicted, noise)
+            if accepted:
+                x, ev = trial
+                upper = None
+                mu = max(mu * max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3), 1e-12)
+                nu = 2.0
+            else:
+                mu *= nu
+                nu *= 2.0
+        ev = asm.evaluate(x, box_length)  # the independent float64 measurement
+        if reason == CONVERGED and ev.fnorm >= ftol:
+            reason = STALLED
+        return PolishOutcome(x, ev, reason, solves, evaluations + 1)
+
+    def _trial(self, x, step, box_length):
+        """(positions, evaluation) of x + step, or None where a bond broke."""
+        y = x.copy()
+        y[:, :2] += step
+        y = wrap(y, box_length)
+        try:
+            return y, self.model.evaluate(y, box_length)
+        except BondBrokenError:
+            return None
+
+
+def _quadratic(upper, diagonal, p):
+    """p . H p from H's upper triangle."""
+    return 2.0 * (p @ (upper @ p)) - np.sum(upper.data[diagonal] * p * p)
+
+
+def _accept(ev, trial, predicted, noise):
+    """(accepted, rho): the ratio test on the energy where its predicted change
+    (``predicted`` < 0) stands well above rounding, else |F| falling at no energy cost."""
+    if trial is None:
+        return False, -1.0
+    new = trial[1]
+    if -predicted > 100.0 * noise:
+        rho = (new.energy - ev.energy) / predicted
+        return rho > 1e-3, rho
+    accepted = new.fnorm < ev.fnorm and new.energy <= ev.energy + noise
+    return accepted, 1.0 if accepted else 0.0

@@ -1,0 +1,117 @@
+"""Energy, forces and Hessian on a Verlet candidate list, with a fixed sparsity pattern.
+
+The trust-region stage (:mod:`.trust`) evaluates the float64 model and its exact Hessian
+hundreds of times per quasistatic step at nearby states. Two things are the same from one
+evaluation to the next as long as no monomer has moved more than half the skin since the
+list was built: the WCA candidate pairs (every pair within r_c + skin at the build), and
+with them the positions of the Hessian's nonzero entries. This module keeps both:
+
+- the energy and forces are :func:`openmm_rings.reference.evaluate` on the candidate
+  pairs (WCA is exactly zero past the cutoff, so the sums are the same as over the pairs
+  within the cutoff; no KD-tree per evaluation);
+- the Hessian is returned as the upper triangle in CSC form on a pattern fixed per build
+  (entries of pairs past the cutoff are explicit zeros), its values summed from the
+  terms' 2 x 2 blocks (:func:`openmm_rings.hessian.block_contributions`) by one
+  precomputed scatter. A fixed pattern lets the sparse factorization reuse its ordering
+  and elimination tree (:class:`.factor.PatternFactor`).
+
+Both agree with :meth:`openmm_rings.Assembly.evaluate` and
+:meth:`openmm_rings.Assembly.hessian` to rounding (tests/minimize/test_trust.py).
+"""
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.spatial import cKDTree
+
+from openmm_rings import reference
+from openmm_rings.geometry import minimum_image, wrap
+from openmm_rings.hessian import block_contributions
+
+
+class VerletModel:
+    """The float64 model of one assembly on a Verlet list, rebuilt when due.
+
+    Parameters
+    ----------
+    assembly : openmm_rings.Assembly
+    skin : float
+        Verlet skin (reduced length): candidates are the pairs within r_c + ``skin``;
+        the list is rebuilt once any monomer has moved more than ``skin / 2``.
+
+    Attributes
+    ----------
+    builds : int
+        Lists (and Hessian patterns) built so far.
+    pattern : object
+        A token of the current build's Hessian pattern (a new object at every build).
+    """
+
+    def __init__(self, assembly, skin=0.5):
+        self.assembly = assembly
+        self.skin = float(skin)
+        self.builds = 0
+        self.pattern = None
+        self._origin = None
+        self._box_length = None
+
+    def evaluate(self, positions, box_length):
+        """:class:`openmm_rings.reference.Evaluation` of ``positions`` (N, 3), wrapped."""
+        self._ensure(positions, box_length)
+        asm = self.assembly
+        return reference.evaluate(asm.topology, asm.constants, positions, box_length,
+                                  self._pairs)
+
+    def upper_hessian(self, positions, box_length):
+        """The Hessian's upper triangle (diagonal included) on this build's pattern.
+
+        Returns
+        -------
+        scipy.sparse.csc_matrix, shape (2N, 2N)
+            Same ``indices`` and ``indptr`` for every call between two builds.
+        """
+        self._ensure(positions, box_length)
+        asm = self.assembly
+        _, _, blocks = block_contributions(
+            *reference.terms(asm.topology, asm.constants, positions, box_length, self._pairs))
+        data = np.bincount(self._slots, blocks.reshape(-1)[self._kept], len(self._indices))
+        n = 2 * asm.n_monomers
+        return sp.csc_matrix((data, self._indices, self._indptr), shape=(n, n))
+
+    def diagonal_slots(self):
+        """Indices of the diagonal entries in the data of :meth:`upper_hessian`, shape (2N,)."""
+        return self._diagonal
+
+    def _ensure(self, positions, box_length):
+        xy = np.asarray(positions, dtype=float)[:, :2]
+        if self._origin is not None and box_length == self._box_length:
+            moved = minimum_image(xy - self._origin, box_length)
+            if np.max(np.sum(moved * moved, axis=1)) < (0.5 * self.skin) ** 2:
+                return
+        self._build(wrap(xy, box_length), float(box_length))
+
+    def _build(self, xy, box_length):
+        asm = self.assembly
+        reach = asm.constants.wca_cutoff + self.skin
+        if reach >= 0.5 * box_length:
+            raise ValueError(f"the box (L = {box_length}) is too small for a Verlet list "
+                             f"of reach {reach}")
+        pairs = cKDTree(xy, boxsize=box_length).query_pairs(reach, output_type="ndarray")
+        self._pairs = pairs.reshape(-1, 2).astype(np.int64)
+        rows, cols, _ = block_contributions(
+            *reference.terms(asm.topology, asm.constants, xy, box_length, self._pairs))
+        # scalar entry (2 I + a, 2 J + b) of every block, kept where row <= col
+        a = np.array([0, 0, 1, 1])
+        b = np.array([0, 1, 0, 1])
+        r = (2 * rows[:, None] + a).ravel()
+        c = (2 * cols[:, None] + b).ravel()
+        kept = np.nonzero(r <= c)[0]
+        n = 2 * asm.n_monomers
+        keys = c[kept] * n + r[kept]  # column-major: CSC order
+        unique, slots = np.unique(keys, return_inverse=True)
+        self._kept, self._slots = kept, slots
+        self._indices = (unique % n).astype(np.int32)
+        self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
+        self._diagonal = np.searchsorted(unique, np.arange(n) * (n + 1))
+        self._origin, self._box_length = xy, box_length
+        self.builds += 1
+        self.pattern = object()
