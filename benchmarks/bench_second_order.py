@@ -9,6 +9,8 @@ engine starting every step from the default engine's previous result):
 - ``default``: the toolkit's default pipeline (FIRE on the platform to the switch norm,
   Newton polish with the exact Hessian, certification), a warm :class:`Minimizer`;
 - ``fire``: the same device phase alone (``polish="none"``), with ``--fire-only``;
+- any other second-order stage by name (``--also newton``: the device phase to 1e-3,
+  then the Newton polish);
 - LAMMPS ``cg`` (``min_modify line quadratic``) and ``fire`` (timestep 0.002), serial,
   from the same start (``--lammps``).
 
@@ -71,6 +73,23 @@ def load_chain(path):
             protocol["step"]["alpha"])
 
 
+def tiled(assembly, positions, lengths, k):
+    """The chain copied k x k: (assembly, positions (n, k^2 N, 3), lengths (n,))."""
+    from openmm_rings import Assembly
+    from openmm_rings.minimize.fused import contiguous_rings
+
+    rings = assembly.topology
+    whole = np.array([contiguous_rings(x, rings, length)
+                      for x, length in zip(positions, lengths, strict=True)])
+    shifts = np.array([(i, j, 0) for i in range(k) for j in range(k)], dtype=float)
+    big = np.concatenate([whole + lengths[:, None, None] * s for s in shifts], axis=1)
+    big[:, :, :2] %= k * lengths[:, None, None]
+    sizes = np.tile(rings.ring_sizes, k * k)
+    stiffness = np.tile(assembly.ring_K, k * k)
+    return (Assembly.from_arrays(sizes, stiffness, k * float(lengths[0]), big[0]), big,
+            k * lengths)
+
+
 def parse(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--run", type=Path, default=CHAIN,
@@ -84,6 +103,10 @@ def parse(argv):
     parser.add_argument("--switch", type=float, default=None, help="switch norm (default: "
                         "the engine's)")
     parser.add_argument("--fire-only", action="store_true", help="also FIRE alone")
+    parser.add_argument("--tile", type=int, default=1, help="copy every frame k x k "
+                        "(periodic images: k^2 times the rings, the same physics)")
+    parser.add_argument("--also", default="", help="also these second-order stages, e.g. "
+                        "'newton' (device phase, then the Newton polish)")
     parser.add_argument("--lammps", default="cg,fire", help="LAMMPS styles, or none")
     parser.add_argument("--max-iterations", type=int, default=400000)
     parser.add_argument("--no-dense-check", action="store_true")
@@ -127,6 +150,8 @@ def main(argv=None):
     from openmm_rings.protocol.step import rescale
 
     assembly, positions, lengths, chain_alpha = load_chain(args.run)
+    if args.tile > 1:
+        assembly, positions, lengths = tiled(assembly, positions, lengths, args.tile)
     first, last = 1, len(lengths) - 1
     if args.steps:
         first, last = (int(v) for v in args.steps.split(":"))
@@ -134,6 +159,8 @@ def main(argv=None):
     if args.switch:
         options["switch"] = args.switch
     engines = {"default": Minimizer(assembly, **options)}
+    for polish in [p for p in args.also.split(",") if p]:
+        engines[polish] = Minimizer(assembly, polish=polish, **options)
     if args.fire_only:
         engines["fire"] = Minimizer(assembly, polish="none", **options)
     t0 = time.perf_counter()
@@ -183,7 +210,8 @@ def main(argv=None):
     report = {"machine": machine(), "run": str(args.run), "setup_s": setup,
               "n_monomers": assembly.n_monomers,
               "alpha": args.alpha or chain_alpha, "replayed": args.alpha is None,
-              "switch": engines["default"].switch, "rows": rows}
+              "switch": engines["default"].switch,
+              "polish": getattr(engines["default"].polish, "name", "none"), "rows": rows}
     print(_summary(rows))
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -111,6 +111,8 @@ class Minimizer:
             raise ParameterError("max_iterations", f"must be >= 1, got {max_iterations}")
         if switch is not None and not switch > 0:
             raise ParameterError("switch", f"must be > 0, got {switch}")
+        if max_solves is not None and not max_solves >= 1:
+            raise ParameterError("max_solves", f"must be >= 1, got {max_solves}")
         self.assembly = assembly
         self.device = DevicePhase(assembly, method, platform, energy_scale, pair_list, skin,
                                   segment, refinements, **method_options)

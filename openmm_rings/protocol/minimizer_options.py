@@ -14,6 +14,9 @@ from openmm_rings.minimize.engine import POLISHES
 
 _NOT_OPTIONS = {"self", "assembly", "platform", "energy_scale", "method_options"}
 
+_TYPE_OF_NONE_DEFAULT = {"switch": 1.0, "max_solves": 1, "pair_list": True}
+"""Options whose default None means "the stage's own": a value given must have this type."""
+
 
 def _parameters(function, skip):
     signature = inspect.signature(function)
@@ -59,7 +62,8 @@ def validate_options(raw, path="step.minimizer"):
     resolved = {}
     for name, default in allowed.items():
         value = raw.get(name, default)
-        resolved[name] = _typed(value, default, f"{path}.{name}")
+        like = _TYPE_OF_NONE_DEFAULT.get(name, default) if default is None else default
+        resolved[name] = _typed(value, like, f"{path}.{name}")
     for name in raw:
         if name not in allowed:
             raise ParameterError(

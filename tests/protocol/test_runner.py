@@ -186,6 +186,12 @@ def _bad(tmp_path, text):
             ),
             "step.minimizer.polish",
         ),
+        (
+            lambda t: t.replace(
+                "platform: Reference", "platform: Reference, minimizer: {switch: soon}"
+            ),
+            "step.minimizer.switch",
+        ),
         (lambda t: t.replace("initial: {", "initial: {density: 5.0, "), "initial.density"),
     ],
 )
