@@ -10,11 +10,14 @@ units under the mapping sigma -> 1 nm, epsilon -> 1 kJ/mol, m -> 1 amu.
 """
 
 import math
+import time
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import openmm
 
 from openmm_rings import platform
+from openmm_rings.analysis import radius_of_gyration
 from openmm_rings.geometry import wrap
 
 
@@ -49,6 +52,48 @@ def langevin_2d_integrator(temperature, friction, timestep):
     return integrator
 
 
+@dataclass(frozen=True)
+class Equilibration:
+    """What a preparation run did (written to a run directory's ``equilibration.json``).
+
+    Attributes
+    ----------
+    positions : ndarray, shape (N, 3)
+        Final coordinates wrapped into [0, L), z exactly 0.
+    duration : float
+        Simulated time (tau).
+    steps : int
+    center_rms : float
+        Root-mean-square displacement of the ring centres over the run, after removing
+        the mean drift (reduced length).
+    ring_diameter : float
+        2 sqrt(<R_g^2>) of the starting rings (a circle's diameter for a circle).
+    center_travel : float
+        The criterion: run until ``center_rms >= center_travel * ring_diameter`` (0: a
+        fixed ``duration``).
+    reached : bool
+        Whether the criterion was met (True for a fixed duration).
+    platform : str
+    wall_s : float
+    """
+
+    positions: np.ndarray
+    duration: float
+    steps: int
+    center_rms: float
+    ring_diameter: float
+    center_travel: float
+    reached: bool
+    platform: str
+    wall_s: float
+
+    def record(self):
+        """The JSON-ready fields (everything but the positions)."""
+        out = asdict(self)
+        out.pop("positions")
+        return out
+
+
 def equilibrate(
     assembly,
     positions,
@@ -59,8 +104,11 @@ def equilibrate(
     timestep=0.005,
     seed=0,
     platform_name=None,
+    center_travel=0.0,
+    max_duration=1e5,
+    progress=None,
 ):
-    """Run 2-D Langevin dynamics at fixed box.
+    """Run 2-D Langevin dynamics at fixed box, for a time or until the rings have moved.
 
     Parameters
     ----------
@@ -69,27 +117,45 @@ def equilibrate(
         Starting coordinates, z = 0.
     box_length : float
     duration : float
-        Simulated time (tau); ``round(duration / timestep)`` steps.
+        Simulated time (tau); ``round(duration / timestep)`` steps. With
+        ``center_travel`` it is the least time and the interval between checks.
     temperature, friction, timestep : float
-        k_B T (epsilon), gamma (1 / tau) and dt (tau).
+        k_B T (epsilon), gamma (1 / tau) and dt (tau). The equilibrium states sampled
+        do not depend on gamma; the time to decorrelate does (a ring of n monomers
+        diffuses with D = k_B T / (n gamma) while free).
     seed : int
         Seeds the initial velocities and the integrator's noise.
     platform_name : str, optional
-        OpenMM platform (default: the fastest double-precision one).
+        OpenMM platform. Default: the fastest for dynamics (:func:`dynamics_platform`:
+        CUDA, else CPU): dynamics needs no double precision, the quench that follows
+        does.
+    center_travel : float
+        Go on, ``duration`` at a time, until the rms displacement of the ring centres
+        reaches this many ring diameters (0: run ``duration`` only).
+    max_duration : float
+        Upper bound of the simulated time with ``center_travel`` (tau); past it the run
+        stops with ``reached = False``.
+    progress : callable, optional
+        Called as ``progress(time, center_rms / ring_diameter)`` after each interval.
 
     Returns
     -------
-    ndarray, shape (N, 3)
-        Final coordinates wrapped into [0, L), z exactly 0.
+    Equilibration
     """
-    n_steps = int(round(duration / timestep))
-    if n_steps == 0:
-        return wrap(np.asarray(positions, dtype=float), box_length)
+    start = time.perf_counter()
+    platform_name = platform_name or dynamics_platform()
+    chunk = int(round(duration / timestep))
+    diameter = _ring_diameter(assembly, positions, box_length)
+    if chunk == 0:
+        final = wrap(np.asarray(positions, dtype=float), box_length)
+        return Equilibration(final, 0.0, 0, 0.0, diameter, float(center_travel), True,
+                             platform_name, time.perf_counter() - start)
     n = assembly.n_monomers
     integrator = langevin_2d_integrator(temperature, friction, timestep)
     integrator.setRandomNumberSeed(int(seed % 2**31))
     context = platform.create_context(assembly.to_openmm(box_length), integrator, platform_name)
     platform.set_configuration(context, positions, box_length)
+    origin = _continuous(context)
     mask = np.zeros((n, 3))
     mask[:, :2] = 1.0
     integrator.setPerDofVariableByName("mask", mask)
@@ -100,8 +166,46 @@ def equilibrate(
     )
     velocities[:, :2] -= velocities[:, :2].mean(axis=0)
     context.setVelocities(velocities)
-    integrator.step(n_steps)
+    steps, limit = 0, int(round(max_duration / timestep))
+    while True:
+        integrator.step(chunk)
+        steps += chunk
+        rms = _center_rms(assembly, _continuous(context) - origin)
+        if progress is not None:
+            progress(steps * timestep, rms / diameter)
+        if rms >= center_travel * diameter or steps + chunk > limit:
+            break
     platform.read_evaluation(context)  # raises on a broken bond or a non-finite state
+    final = wrap(_continuous(context), box_length)
+    final[:, 2] = 0.0
+    return Equilibration(final, steps * timestep, steps, rms, diameter, float(center_travel),
+                         bool(rms >= center_travel * diameter), platform_name,
+                         time.perf_counter() - start)
+
+
+def dynamics_platform(present=None):
+    """The platform for Langevin dynamics: CUDA, else CPU, else the first present of
+    OpenCL and Reference (mixed or single precision is enough for sampling)."""
+    present = platform.available_platforms() if present is None else present
+    return next(name for name in ("CUDA", "CPU", "OpenCL", "Reference") if name in present)
+
+
+def _continuous(context):
+    """Positions as integrated (not wrapped: each monomer's path is continuous), (N, 3)."""
     state = context.getState(getPositions=True)
-    final = state.getPositions(asNumpy=True).value_in_unit(openmm.unit.nanometer)
-    return wrap(np.asarray(final), box_length)
+    return np.asarray(state.getPositions(asNumpy=True).value_in_unit(openmm.unit.nanometer))
+
+
+def _center_rms(assembly, displacement):
+    """rms over rings of the centre displacement (mean of its monomers'), drift removed."""
+    d = displacement[:, :2] - displacement[:, :2].mean(axis=0)
+    ring = assembly.topology.ring_index
+    sizes = np.bincount(ring)
+    centers = np.column_stack([np.bincount(ring, d[:, k]) for k in range(2)]) / sizes[:, None]
+    return float(np.sqrt(np.mean(np.sum(centers**2, axis=1))))
+
+
+def _ring_diameter(assembly, positions, box_length):
+    """2 sqrt(<R_g^2>) over the rings of ``positions``."""
+    rg = radius_of_gyration(positions, assembly.topology.ring_index, box_length)
+    return float(2.0 * np.sqrt(np.mean(rg**2)))

@@ -4,7 +4,7 @@ import numpy as np
 import openmm
 import pytest
 
-from openmm_rings import Assembly
+from openmm_rings import Assembly, dynamics
 from openmm_rings.dynamics import equilibrate, langevin_2d_integrator
 from openmm_rings.platform import create_context, set_configuration
 
@@ -12,7 +12,7 @@ from openmm_rings.platform import create_context, set_configuration
 def test_equilibrate_keeps_z_zero_and_rings_intact():
     assembly = Assembly.generate("M0", n_rings=4, mean_monomers=12, seed=2)
     positions = equilibrate(assembly, assembly.positions, assembly.box_length, 2.0,
-                            seed=5, platform_name="Reference")
+                            seed=5, platform_name="Reference").positions
     assert np.all(positions[:, 2] == 0.0)
     assert not np.array_equal(positions, assembly.positions)
     assert np.all((positions[:, :2] >= 0) & (positions[:, :2] < assembly.box_length))
@@ -22,7 +22,7 @@ def test_equilibrate_keeps_z_zero_and_rings_intact():
 def test_same_seed_same_trajectory():
     assembly = Assembly.generate("M0", n_rings=4, mean_monomers=12, seed=2)
     runs = [equilibrate(assembly, assembly.positions, assembly.box_length, 0.5, seed=s,
-                        platform_name="Reference") for s in (7, 7, 8)]
+                        platform_name="Reference").positions for s in (7, 7, 8)]
     np.testing.assert_array_equal(runs[0], runs[1])
     assert not np.array_equal(runs[0], runs[2])
 
@@ -49,3 +49,49 @@ def test_kinetic_temperature_matches_target():
     v = np.array(samples)
     assert np.all(v[:, :, 2] == 0.0)
     assert np.mean(v[:, :, :2] ** 2) == pytest.approx(temperature, rel=0.05)
+
+
+def test_runs_until_the_ring_centres_have_travelled():
+    """With center_travel the dynamics go on, an interval at a time, until the rms centre
+    displacement reaches that many ring diameters; the record says how far they went,
+    and the final state is the one after the last interval."""
+    assembly = Assembly.generate("M0", n_rings=4, mean_monomers=12, packing_fraction=0.2,
+                                 seed=2)
+    fixed = equilibrate(assembly, assembly.positions, assembly.box_length, 1.0, seed=3,
+                        friction=0.2, platform_name="Reference")
+    assert fixed.reached and fixed.steps == 200 and fixed.center_travel == 0.0
+    run = equilibrate(assembly, assembly.positions, assembly.box_length, 1.0, seed=3,
+                      friction=0.2, platform_name="Reference", center_travel=0.3)
+    assert run.reached and run.center_rms >= 0.3 * run.ring_diameter
+    assert run.steps % 200 == 0 and run.duration == pytest.approx(run.steps * 0.005)
+    assert run.steps > fixed.steps  # 0.3 diameters take more than one interval here
+    short = equilibrate(assembly, assembly.positions, assembly.box_length, 1.0, seed=3,
+                        friction=0.2, platform_name="Reference", center_travel=100.0,
+                        max_duration=3.0)
+    assert not short.reached and short.steps == 600
+    assert set(short.record()) == {"duration", "steps", "center_rms", "ring_diameter",
+                                   "center_travel", "reached", "platform", "wall_s"}
+
+
+def test_centre_displacement_and_diameter_against_constructed_values():
+    """Rigid shifts (1, 0) and (0, 3) of two equal rings, less the mean drift (0.5, 1.5),
+    are (0.5, -1.5) and (-0.5, 1.5): rms sqrt(0.5^2 + 1.5^2); a regular n-gon of circumradius R has
+    R_g = R, so the diameter is 2 R."""
+    assembly = Assembly.generate("M0", n_rings=2, mean_monomers=12, packing_fraction=0.1,
+                                 seed=1)
+    shift = np.zeros((assembly.n_monomers, 3))
+    shift[assembly.ring_index == 0, 0] = 1.0
+    shift[assembly.ring_index == 1, 1] = 3.0
+    assert dynamics._center_rms(assembly, shift) == pytest.approx(np.sqrt(0.25 + 2.25))
+    n, radius = 12, 2.5
+    angle = 2 * np.pi * np.arange(n) / n
+    ring = np.column_stack([radius * np.cos(angle) + 5, radius * np.sin(angle) + 0.5,
+                            np.zeros(n)])
+    one = Assembly.from_arrays([n], [10.0], 20.0, ring)
+    assert dynamics._ring_diameter(one, ring % 20.0, 20.0) == pytest.approx(2 * radius)
+
+
+def test_dynamics_platform_prefers_cuda_then_cpu():
+    assert dynamics.dynamics_platform(["Reference", "CPU", "CUDA"]) == "CUDA"
+    assert dynamics.dynamics_platform(["Reference", "CPU", "OpenCL"]) == "CPU"
+    assert dynamics.dynamics_platform(["Reference", "OpenCL"]) == "OpenCL"

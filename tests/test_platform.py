@@ -108,9 +108,11 @@ def test_opencl_contexts_print_no_compiler_errors(tmp_path):
         from openmm_rings.dynamics import equilibrate
         from openmm_rings.minimize import Minimizer
         asm = Assembly.generate("M0", n_rings=4, mean_monomers=12, density=0.3, seed=1)
-        x = equilibrate(asm, asm.positions, asm.box_length, 0.5, platform_name="OpenCL")
+        x = equilibrate(asm, asm.positions, asm.box_length, 0.5,
+                        platform_name="OpenCL").positions
         for method in ("fire", "cg"):
-            m = Minimizer(asm, method=method, platform="OpenCL", max_iterations=200)
+            m = Minimizer(asm, method=method, platform="OpenCL", max_iterations=200,
+                          polish="newton")
             m.minimize(x, asm.box_length)
             m.restart()
             m.minimize(x, asm.box_length)

@@ -8,6 +8,8 @@ GSD_FILE = "trajectory.gsd"
 OBSERVABLES_FILE = "observables.csv"
 CHECKPOINT_FILE = "checkpoint.npz"
 STATUS_FILE = "status.json"
+EQUILIBRATION_FILE = "equilibration.json"
+"""How the initial state was prepared: Langevin time, ring-centre travel, platform."""
 FORK_FILE = "forked_from.json"
 LOCK_FILE = ".lock"
 

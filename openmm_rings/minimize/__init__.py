@@ -1,11 +1,13 @@
 """Energy minimization to a certified minimum with |F|_2 < ftol, in double precision.
 
-A minimization is a pipeline (:mod:`.engine`): a device phase on the OpenMM platform
+A minimization is a pipeline (:mod:`.engine`): a second-order stage with the exact sparse
+Hessian, by default trust-region Newton from the affine start (:mod:`.trust`, on CPUs and
+up to :data:`.engine.TRUST_UP_TO` monomers) or a device phase on the OpenMM platform
 (:mod:`.device`; methods :data:`METHODS`: ``"fire"``, FIRE 2.0, default; ``"cg"``,
 Polak-Ribiere+ with a secant line search on F . d; ``"local"``, OpenMM's
 LocalEnergyMinimizer, for comparison: it stalls at |F| ~ 4e-4 on jammed packings) to a
-switch norm, a Newton polish with the exact sparse Hessian (:mod:`.newton`; ``polish:
-none`` turns it off), and a certification by the Hessian's inertia that rejects and
+switch norm followed by a Newton polish (:mod:`.newton`; ``polish: none`` turns the
+second-order stage off), and a certification by the Hessian's inertia that rejects and
 escapes saddles (:mod:`.certify`). ``fire`` and ``cg`` run as one ``CustomIntegrator``
 step per device run, on a force representation built for them (WCA on a Verlet pair
 list, bonded terms fused per ring segment); every result is re-measured with the numpy

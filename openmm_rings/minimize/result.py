@@ -47,7 +47,7 @@ class MinimizationResult:
     stop_reason : str
         Why the last stage stopped (``"converged"``, ``"iteration budget spent"``, ...).
     newton_solves : int
-        Newton steps (sparse factorizations) of the polish stage.
+        Sparse factorizations of the second-order stage (trust-region or Newton polish).
     escapes : int
         Saddles escaped along their lowest eigenvector.
     minimum : bool or None

@@ -7,6 +7,7 @@ reading half of a run directory is :mod:`openmm_rings.io.rundir`.
 """
 
 import json
+import sys
 import threading
 import time
 
@@ -15,6 +16,7 @@ import yaml
 from openmm_rings import io
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
+    EQUILIBRATION_FILE,
     GSD_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
@@ -53,6 +55,24 @@ class RunFiles:
             self.directory / PROTOCOL_FILE, yaml.safe_dump(self.protocol, sort_keys=False)
         )
         io.write_topology(self.directory / TOPOLOGY_FILE, self.assembly.ring_sizes)
+
+    def _write_equilibration(self, prepared):
+        """equilibration.json: how the initial state was prepared
+        (:class:`openmm_rings.dynamics.Equilibration`)."""
+        record = prepared.record()
+        if prepared.center_travel > 0:
+            print(file=sys.stderr)  # ends the equilibration progress line
+        io.atomic_write_text(self.directory / EQUILIBRATION_FILE, json.dumps(record, indent=1))
+        if not prepared.reached:
+            print(f"warning: the ring centres moved {record['center_rms']:.3g} (rms) in "
+                  f"{record['duration']:g} tau, short of initial.center_travel = "
+                  f"{record['center_travel']:g} ring diameters ({record['ring_diameter']:.3g});"
+                  " the run goes on from this state", file=sys.stderr)
+
+    @staticmethod
+    def _equilibration_progress(duration, travel):
+        print(f"\requilibration: {duration:g} tau, ring centres moved {travel:.2f} diameters "
+              "(rms)", end="", file=sys.stderr, flush=True)
 
     def _open_tables(self):
         observables = io.ObservablesWriter(self.directory / OBSERVABLES_FILE, COLUMNS)

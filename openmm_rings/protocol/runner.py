@@ -66,6 +66,7 @@ class Run(RunFiles):
         self.protocol = protocol
         self.directory = Path(directory)
         self.platform = platform or protocol["step"]["platform"]
+        self.requested_platform = self.platform
         self.assembly = build_assembly(protocol)
         self.grid = DensityGrid(
             self.assembly.n_monomers, self.assembly.box_length, protocol["step"]["alpha"]
@@ -260,7 +261,7 @@ class Run(RunFiles):
         self._write_description()
         initial = self.protocol["initial"]
         assembly = self.assembly
-        positions = equilibrate(
+        prepared = equilibrate(
             assembly,
             assembly.positions,
             assembly.box_length,
@@ -269,8 +270,13 @@ class Run(RunFiles):
             initial["friction"],
             initial["timestep"],
             seed=self.protocol["system"]["seed"],
-            platform_name=self.platform,
+            platform_name=initial["platform"] or self.requested_platform,
+            center_travel=initial["center_travel"],
+            max_duration=initial["max_equilibration_time"],
+            progress=self._equilibration_progress if initial["center_travel"] > 0 else None,
         )
+        self._write_equilibration(prepared)
+        positions = prepared.positions
         result = minimizer.minimize(
             positions, assembly.box_length, ftol=self.protocol["step"]["ftol"]
         )

@@ -95,6 +95,9 @@ _SECTIONS = {
         "equilibration_time": _Field(float, 100.0, lambda x: x >= 0, ">= 0"),
         "timestep": _Field(float, 0.005, lambda x: 0 < x <= 0.01, "in (0, 0.01]"),
         "friction": _Field(float, 1.0, _positive, "> 0"),
+        "center_travel": _Field(float, 0.0, lambda x: x >= 0, ">= 0 (ring diameters; 0: off)"),
+        "max_equilibration_time": _Field(float, 1e5, _positive, "> 0"),
+        "platform": _Field(str, None, choices=("CUDA", "OpenCL", "Reference", "CPU")),
     },
     "step": {
         "alpha": _Field(float, 0.9995, lambda x: 0 < x < 1, "in (0, 1)"),
@@ -155,6 +158,9 @@ def resolve(raw, minimizer_options=None):
     initial = resolved["initial"]
     if initial["density"] is not None and initial["packing_fraction"] is not None:
         raise ParameterError("initial.density", "give density or packing_fraction, not both")
+    if initial["center_travel"] > 0 and initial["equilibration_time"] == 0:
+        raise ParameterError("initial.equilibration_time", "must be > 0 with center_travel "
+                             "(it is the interval between checks)")
     minimizer = (
         raw.get("step", {}).get("minimizer", {}) if isinstance(raw.get("step"), dict) else {}
     )

@@ -43,6 +43,27 @@ def test_run_directory_contents(finished_run, tiny_protocol):
     np.testing.assert_allclose(turning, [0.6, 0.5, 0.6, 0.5], rtol=1e-12)
     assert obs["rho"][-1] == pytest.approx(0.6, rel=1e-12)
     assert obs["cycle"].max() == 3
+    prepared = json.loads((finished_run / "equilibration.json").read_text())
+    assert prepared["duration"] == pytest.approx(1.0) and prepared["steps"] == 200
+    assert prepared["reached"] and prepared["platform"] == "Reference"  # step.platform
+    assert prepared["center_rms"] > 0 and prepared["ring_diameter"] > 0
+
+
+def test_preparation_runs_until_the_rings_have_travelled(tiny_protocol, tmp_path, capsys):
+    """initial.center_travel: the dynamics go on an interval at a time until the ring
+    centres have moved that far (rms, in ring diameters), and the record says so."""
+    text = tiny_protocol.read_text().replace(
+        "initial: {equilibration_time: 1.0,",
+        "initial: {equilibration_time: 1.0, center_travel: 0.05, friction: 0.2,")
+    text = text.replace("  - repeat: 2\n    legs: [{to: 0.5}, {to: 0.6}]\n", "")
+    assert "repeat" not in text
+    out = tmp_path / "travel"
+    assert main(["run", str(_bad(tmp_path, text)), "--out", str(out)]) == 0
+    prepared = json.loads((out / "equilibration.json").read_text())
+    assert prepared["reached"] and prepared["center_travel"] == 0.05
+    assert prepared["center_rms"] >= 0.05 * prepared["ring_diameter"]
+    assert prepared["steps"] % 200 == 0
+    assert "equilibration:" in capsys.readouterr().err
 
 
 def test_trajectory_opens_with_mdtraj_and_matches_observables(finished_run):
@@ -193,6 +214,10 @@ def _bad(tmp_path, text):
             "step.minimizer.switch",
         ),
         (lambda t: t.replace("initial: {", "initial: {density: 5.0, "), "initial.density"),
+        (lambda t: t.replace("initial: {", "initial: {center_travel: -1, "),
+         "initial.center_travel"),
+        (lambda t: t.replace("equilibration_time: 1.0", "equilibration_time: 0.0, "
+                             "center_travel: 1.0"), "initial.equilibration_time"),
     ],
 )
 def test_bad_input_exits_2_naming_the_field_and_writes_nothing(
