@@ -236,20 +236,28 @@ def test_centers_remap_keeps_unjammed_rings_at_their_minimum(tmp_path):
     with np.load(tmp_path / "centers" / "checkpoint.npz") as checkpoint:
         sizes = checkpoint["ring_sizes"]
     assert np.array_equal(steps, table["step"]) and len(steps) > 5
-    assert np.all(table["iterations"][1:] == 0)  # each step starts at its minimum
+    # From a state without a contact (the quench may leave two rings touching at forces
+    # ~1e-8, which the first step parts), each step starts at its minimum: no iteration,
+    # no factorization, and the frame is the remapped one.
+    separated = np.flatnonzero(table["P"][:-1] < 1e-10) + 1
+    assert len(separated) >= 5
+    assert np.all(table["iterations"][separated] == 0)
+    assert np.all(table["newton_solves"][separated] == 0)
     # Rings cut by the boundary (a centre taken from wrapped coordinates would be wrong).
     cut = np.abs(np.diff(xy[0].reshape(len(sizes), -1, 2), axis=1)).max(axis=(1, 2))
     assert np.sum(cut > boxes[0] / 2) >= 1
-    for k in range(1, len(steps)):
+    for k in separated:
         expected = centers_rescaled(xy[k - 1], sizes, boxes[k - 1], boxes[k])
         d = xy[k] - expected
         d -= boxes[k] * np.round(d / boxes[k])
         # tolerance: round-off of unwrapping and wrapping coordinates of size ~10
         assert np.abs(d).max() < 1e-12, f"step {k}"
 
-    # Shapes kept: each ring's bond vectors are those of the initial state.
+    # Shapes kept: each ring's bond vectors are those of the first separated state.
     def bonds(frame, box):
         d = np.diff(frame.reshape(len(sizes), -1, 2), axis=1)
         return d - box * np.round(d / box)
 
-    np.testing.assert_allclose(bonds(xy[-1], boxes[-1]), bonds(xy[0], boxes[0]), atol=1e-12)
+    first = separated[0] - 1
+    np.testing.assert_allclose(bonds(xy[-1], boxes[-1]), bonds(xy[first], boxes[first]),
+                               atol=1e-12)

@@ -42,10 +42,11 @@ SWITCH = {"trust": float("inf"), "newton": 1e-3}
 
 TRUST_UP_TO = 20000
 """``polish="auto"`` takes ``"trust"`` up to this many monomers unless the platform is
-CUDA, and ``"newton"`` otherwise (benchmarks/RESULTS.md, "Trust-region Newton"): a
-trust-region step costs a factorization, about 6 ms at 2,500 monomers and growing
-faster than N, against a FIRE iteration's 0.5-2 ms on the CPU's OpenCL; a GPU's FIRE
-iteration is far cheaper, so the device phase keeps the decades it is good at."""
+CUDA or the device method is not FIRE, and ``"newton"`` otherwise (benchmarks/RESULTS.md,
+"Trust-region Newton"): a trust-region step costs a factorization, about 6 ms at 2,500
+monomers and growing faster than N, against a FIRE iteration's 0.5-2 ms on the CPU's
+OpenCL; a GPU's FIRE iteration is far cheaper, so the device phase keeps the decades it
+is good at."""
 
 _MAX_ROUNDS = 12
 """Device <-> polish hand-overs per pipeline pass."""
@@ -61,7 +62,8 @@ class Minimizer:
     method : str
         Device method: ``"fire"`` (default), ``"cg"`` or ``"local"`` (:data:`METHODS`).
     polish : str or None
-        ``"auto"`` (default: :data:`TRUST_UP_TO`), ``"trust"``, ``"newton"`` or ``"none"``
+        ``"auto"`` (default: ``"trust"`` or ``"newton"``, see :data:`TRUST_UP_TO`),
+        ``"trust"``, ``"newton"`` or ``"none"``
         (:data:`POLISHES`; None means ``"none"``).
     switch : float, optional
         Force norm at which the device phase hands over to the second-order stage
@@ -120,8 +122,7 @@ class Minimizer:
         self.energy_scale = self.device.energy_scale
         self.method_name = method
         if polish == "auto":
-            small = assembly.n_monomers <= TRUST_UP_TO
-            polish = "trust" if small and self.platform_name != "CUDA" else "newton"
+            polish = _auto(assembly.n_monomers, self.platform_name, method)
         self.polish = _second_order(polish, assembly, max_solves)
         self.certifier = Certifier(assembly, certify_rtol, lambda_min)
         self.switch = float(SWITCH.get(polish, 0.0) if switch is None else switch)
@@ -280,6 +281,14 @@ class _Work:
             escapes=escapes, minimum=None if certificate is None else certificate.minimum,
             lambda_min=float("nan") if certificate is None else certificate.lambda_min,
             stage_times=dict(self.times))
+
+
+def _auto(n_monomers, platform_name, method):
+    """What ``polish="auto"`` means here: ``"trust"`` for FIRE (the default method) off
+    CUDA up to :data:`TRUST_UP_TO` monomers, else ``"newton"`` (a device method named
+    other than FIRE is asked for, so it runs)."""
+    small = n_monomers <= TRUST_UP_TO
+    return "trust" if small and platform_name != "CUDA" and method == "fire" else "newton"
 
 
 def _second_order(polish, assembly, max_solves):

@@ -25,14 +25,18 @@ def test_default_on_the_cpu_is_trust_region_newton(jammed_minimum, step):
 
 
 def test_auto_takes_the_device_phase_above_the_size_limit(jammed_minimum, monkeypatch):
-    """Past :data:`engine.TRUST_UP_TO` monomers (or on CUDA) ``auto`` is the device phase
-    then the Newton polish from 1e-3."""
+    """Past :data:`engine.TRUST_UP_TO` monomers (or on CUDA, or with a device method other
+    than FIRE) ``auto`` is the device phase, then the Newton polish from 1e-3."""
     assembly = jammed_minimum[0]
     monkeypatch.setattr(engine, "TRUST_UP_TO", assembly.n_monomers - 1)
     minimizer = Minimizer(assembly, platform="Reference")
     assert minimizer.polish.name == "newton" and minimizer.switch == 1e-3
     explicit = Minimizer(assembly, platform="Reference", polish="trust", switch=0.1)
     assert explicit.polish.name == "trust" and explicit.switch == 0.1
+    monkeypatch.setattr(engine, "TRUST_UP_TO", assembly.n_monomers)
+    assert Minimizer(assembly, platform="Reference").polish.name == "trust"
+    for method in ("cg", "local"):  # a device method asked for by name runs
+        assert Minimizer(assembly, method=method, platform="Reference").polish.name == "newton"
 
 
 def test_newton_is_device_then_newton_then_certified(jammed_minimum, step):
