@@ -15,8 +15,10 @@ the predicted energy change, rho = dU / (g . p + p . H p / 2) > 1e-3, and mu fol
 Nielsen's rule (mu x max(1/3, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, ...
 after rejected ones): a trust region in the metric of H + mu s I. Contacts entering and
 leaving the WCA cutoff, where H jumps, are what the rejections catch. Where the predicted
-change falls below the energy's rounding (|F| below ~1e-4) a step is accepted when |F|
-falls and the energy does not rise beyond rounding, as in :mod:`.newton`.
+energy change falls below the energy's rounding (|F| below ~1e-5), the same ratio is
+taken of |g|^2 against the model's |g + H p|^2, the energy not allowed to rise beyond
+rounding (energies alone cannot steer the last decades, which is why OpenMM's L-BFGS
+stalls; with H + mu s I positive definite, |g| is a valid merit function there).
 
 Each step costs one Hessian, one or more numeric refactorizations on a pattern fixed per
 Verlet build (:class:`.verlet_model.VerletModel`, :class:`.factor.PatternFactor`) and one
@@ -56,6 +58,12 @@ class TrustRegionNewton:
 
     name = "trust"
 
+    energy_rounding = 1e-14
+    """Relative rounding error assumed for a float64 energy sum (:func:`_accept`): every
+    term is positive, so numpy's pairwise sum of M terms errs by about log2(M) x 1.1e-16
+    of the total (~1.5e-15 at M = 1e4); 1e-14 stays above that up to M ~ 1e30, and the
+    energy decides a step only where its predicted change exceeds 100 x this."""
+
     def __init__(self, assembly, max_solves=5000, shift=1e-4, max_shift=1e6, max_step=0.3,
                  skin=0.5):
         self.assembly = assembly
@@ -93,7 +101,7 @@ class TrustRegionNewton:
         x, ev = positions, evaluation
         solves = evaluations = 0
         mu, nu = self.shift, 2.0
-        noise_floor = 1e-13 * asm.n_monomers
+        noise_floor = self.energy_rounding * asm.n_monomers
         upper = None
         reason = CONVERGED
         while ev.fnorm >= ftol:
@@ -119,11 +127,12 @@ class TrustRegionNewton:
             if np.max(np.sum(step * step, axis=1)) > self.max_step**2:
                 mu *= 4.0
                 continue
-            predicted = g @ p + 0.5 * _quadratic(upper, diagonal, p)
+            hp = upper @ p + upper.T @ p - upper.data[diagonal] * p  # H p
+            change = (g @ p + 0.5 * (p @ hp), g @ g - np.sum((g + hp) ** 2))
             trial = self._trial(x, step, box_length)
             evaluations += 1
-            noise = noise_floor + 1e-13 * abs(ev.energy)
-            accepted, rho = _accept(ev, trial, predicted, noise)
+            noise = noise_floor + self.energy_rounding * abs(ev.energy)
+            accepted, rho = _accept(ev, g, trial, change, noise)
             if accepted:
                 x, ev = trial
                 upper = None
@@ -148,19 +157,22 @@ class TrustRegionNewton:
             return None
 
 
-def _quadratic(upper, diagonal, p):
-    """p . H p from H's upper triangle."""
-    return 2.0 * (p @ (upper @ p)) - np.sum(upper.data[diagonal] * p * p)
+def _accept(ev, g, trial, change, noise):
+    """(accepted, rho): the ratio of the actual to the model's change, of the energy where
+    its predicted change stands well above rounding, else of |g|^2 (the energy not rising
+    beyond rounding).
 
-
-def _accept(ev, trial, predicted, noise):
-    """(accepted, rho): the ratio test on the energy where its predicted change
-    (``predicted`` < 0) stands well above rounding, else |F| falling at no energy cost."""
+    ``change`` is (predicted energy change g . p + p . H p / 2 < 0, predicted decrease of
+    |g|^2, |g|^2 - |g + H p|^2); ``g`` the gradient (mean removed).
+    """
     if trial is None:
         return False, -1.0
     new = trial[1]
+    predicted, decrease = change
     if -predicted > 100.0 * noise:
         rho = (new.energy - ev.energy) / predicted
         return rho > 1e-3, rho
-    accepted = new.fnorm < ev.fnorm and new.energy <= ev.energy + noise
-    return accepted, 1.0 if accepted else 0.0
+    f = new.forces[:, :2]
+    actual = g @ g - np.sum((f - f.mean(axis=0)) ** 2)
+    rho = actual / decrease if decrease > 0 else -1.0
+    return bool(rho > 1e-3 and new.energy <= ev.energy + noise), rho
