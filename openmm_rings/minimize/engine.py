@@ -132,6 +132,16 @@ class Minimizer:
         self._fallback = None
         self._device_options = (platform, energy_scale, pair_list, skin, segment, refinements)
 
+    def describe(self):
+        """One line on how a step is minimized, for a run's log."""
+        if self.polish is not None and self.polish.name == "trust" and self.switch == np.inf:
+            return ("step: trust-region Newton with the exact Hessian from the affine start, "
+                    f"float64 on the CPU (the {self.platform_name} platform only if it stalls)")
+        second = {"newton": f", then Newton polish from |F| < {self.switch:g}",
+                  "trust": f", then trust-region Newton from |F| < {self.switch:g}"}
+        name = None if self.polish is None else self.polish.name
+        return f"step: {self.method_name} on {self.platform_name}{second.get(name, '')}"
+
     @property
     def pair_list_builds(self):
         """Verlet lists built so far by the device phase."""

@@ -173,6 +173,7 @@ class Run(RunFiles):
                 self.assembly, platform=self.platform, **self.protocol["step"]["minimizer"]
             )
             self.platform = minimizer.platform_name
+            print(minimizer.describe(), flush=True)
             if (self.directory / CHECKPOINT_FILE).exists():
                 state = self._state = self._restore()
                 self._write_status(state["cursor"], state["unconverged"], "running")

@@ -92,3 +92,12 @@ def test_budget_counts_device_iterations_over_hand_overs(overlapping, monkeypatc
     assert 300 <= result.iterations <= 300 + 12
     assert not result.converged and result.fnorm > FTOL
     assert result.stop_reason == "iteration budget spent"
+
+
+def test_describe_names_the_stages(jammed_minimum):
+    assembly = jammed_minimum[0]
+    assert "trust-region Newton" in Minimizer(assembly, platform="Reference").describe()
+    newton = Minimizer(assembly, platform="Reference", polish="newton").describe()
+    assert newton == "step: fire on Reference, then Newton polish from |F| < 0.001"
+    alone = Minimizer(assembly, method="cg", platform="Reference", polish="none").describe()
+    assert alone == "step: cg on Reference"
