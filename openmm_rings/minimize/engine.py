@@ -88,7 +88,7 @@ class Minimizer:
     fallback : str, optional
         Device method that continues when ``method`` spends its budget.
     max_solves : int, optional
-        Factorizations per call of the second-order stage (default 5,000 for
+        Factorizations per call of the second-order stage (default 20,000 for
         ``"trust"``, 30 for ``"newton"``).
     certify_rtol : float
         Saddle tolerance relative to the stiffest scale (:mod:`.certify`).

@@ -12,10 +12,10 @@ with mu raised fourfold until the factorization has no negative pivot (so H + mu
 positive definite and p a descent direction whatever the curvature) and until no
 monomer moves more than ``max_step``. The step is accepted on the ratio of the actual to
 the predicted energy change, rho = dU / (g . p + p . H p / 2) > 1e-3, and mu follows
-Nielsen's rule (mu x max(1/3, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, ...
-after rejected ones): a trust region in the metric of H + mu s I. Contacts entering and
-leaving the WCA cutoff, where H jumps, are what the rejections catch. Where the predicted
-energy change falls below the energy's rounding (|F| below ~1e-5), the same ratio is
+Nielsen's rule (mu x max(1/3, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, 16,
+16, ... after rejected ones): a trust region in the metric of H + mu s I. Contacts
+entering and leaving the WCA cutoff, where H jumps, are what the rejections catch. Where
+the predicted energy change falls below 10x the energy's rounding, the same ratio is
 taken of |g|^2 against the model's |g + H p|^2, the energy not allowed to rise beyond
 rounding (energies alone cannot steer the last decades, which is why OpenMM's L-BFGS
 stalls; with H + mu s I positive definite, |g| is a valid merit function there).
@@ -44,7 +44,8 @@ class TrustRegionNewton:
     ----------
     assembly : openmm_rings.Assembly
     max_solves : int
-        Factorizations per call; the stage hands back to the device phase when spent.
+        Factorizations per call; the stage hands back to the device phase when spent
+        (the jamming step of a 25-ring compression at alpha = 0.998 took 5,392).
     shift : float
         Initial damping mu, relative to the stiffest scale s.
     max_shift : float
@@ -58,13 +59,16 @@ class TrustRegionNewton:
 
     name = "trust"
 
-    energy_rounding = 1e-14
+    energy_rounding = 2e-15
     """Relative rounding error assumed for a float64 energy sum (:func:`_accept`): every
-    term is positive, so numpy's pairwise sum of M terms errs by about log2(M) x 1.1e-16
-    of the total (~1.5e-15 at M = 1e4); 1e-14 stays above that up to M ~ 1e30, and the
-    energy decides a step only where its predicted change exceeds 100 x this."""
+    term is positive, so numpy's pairwise sum of M terms errs by at most about log2(M) x
+    1.1e-16 of the total (1.5e-15 at M = 1e4; measured differences resolve to one ulp,
+    7e-12 at U = 5e4), and the energy decides a step where its predicted change exceeds
+    10 x this (1e-9 at U = 5e4). Near jamming, steps that lower the energy by 1e-9 to 1e-6
+    while |F| rises (a ring sliding along a flat valley) are the way to the minimum: a
+    threshold 50x higher rejected them and stalled at |F| ~ 3e-5."""
 
-    def __init__(self, assembly, max_solves=5000, shift=1e-4, max_shift=1e6, max_step=0.3,
+    def __init__(self, assembly, max_solves=20000, shift=1e-4, max_shift=1e6, max_step=0.3,
                  skin=0.5):
         self.assembly = assembly
         self.max_solves = int(max_solves)
@@ -140,7 +144,7 @@ class TrustRegionNewton:
                 nu = 2.0
             else:
                 mu *= nu
-                nu *= 2.0
+                nu = min(2.0 * nu, 16.0)
         ev = asm.evaluate(x, box_length)  # the independent float64 measurement
         if reason == CONVERGED and ev.fnorm >= ftol:
             reason = STALLED
@@ -169,7 +173,7 @@ def _accept(ev, g, trial, change, noise):
         return False, -1.0
     new = trial[1]
     predicted, decrease = change
-    if -predicted > 100.0 * noise:
+    if -predicted > 10.0 * noise:
         rho = (new.energy - ev.energy) / predicted
         return rho > 1e-3, rho
     f = new.forces[:, :2]
