@@ -1,0 +1,84 @@
+"""First compressions of one start side by side: rho_J, Z_J, rho_b and P(rho) per run.
+
+For runs that differ in one setting (the step size alpha, the minimizer, the seed), each
+analysed first (``openmm-rings analyze RUN``: its ``analysis/branches.csv`` and
+``analysis/jamming.csv``): one CSV row per run with rho_J, the jamming step's P, Z_J
+with and without rattlers (2-core), rho_b from the chi_a rule, the B maximum, the
+number of steps and the minimizer's wall time; P interpolated at common densities
+(``--densities``, linear in ln rho between the steps); and a figure of P(rho).
+
+    python analysis/first_compressions.py RUN_A RUN_B ... --labels "0.99" "0.998" \\
+        --out docs/reproduction/stepsize/stepsize.csv --figure docs/reproduction/stepsize/P.png
+"""
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from openmm_rings.io import read_observables
+
+
+def row(run, label, densities):
+    """The comparison row of one analysed run directory."""
+    branches = list(csv.DictReader(open(run / "analysis" / "branches.csv")))
+    jamming = list(csv.DictReader(open(run / "analysis" / "jamming.csv")))
+    obs = read_observables(run / "observables.csv")
+    first = obs["leg"] == 0
+    rho, pressure = obs["rho"][first], obs["P"][first]
+    out = {"run": label, "steps": int(branches[0]["steps"]),
+           "rho_J": float(branches[0]["rho_J"]), "P_J": float(jamming[0]["P"]),
+           "Z_J": float(branches[0]["Z_J"]), "Z_J_no_rattlers": float(jamming[0]["Z_2"]),
+           "rattlers": int(jamming[0]["rattlers_2"]), "rho_b": float(branches[0]["rho_b"]),
+           "rho_B_max": float(branches[0]["rho_B_max"]),
+           "wall_s": float(np.sum(obs["wall_s"][first])),
+           "solves": int(np.sum(obs["newton_solves"][first]))}
+    for d in densities:
+        out[f"P({d:g})"] = float(np.interp(np.log(d), np.log(rho), pressure))
+    return out, (rho, pressure)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("runs", nargs="+", type=Path)
+    p.add_argument("--labels", nargs="+", help="one per run (default: directory names)")
+    p.add_argument("--densities", nargs="+", type=float, default=[0.100, 0.105, 0.110])
+    p.add_argument("--out", type=Path, required=True, help="CSV of the rows")
+    p.add_argument("--figure", type=Path, help="PNG of P(rho), log P")
+    args = p.parse_args(argv)
+    labels = args.labels or [run.name for run in args.runs]
+    if len(labels) != len(args.runs):
+        print("error: --labels: give one label per run", file=sys.stderr)
+        return 2
+    rows, curves = zip(*(row(r, lab, args.densities) for r, lab in zip(args.runs, labels,
+                                                                       strict=True)),
+                       strict=True)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    with open(args.out, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    for r in rows:
+        print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                        for k, v in r.items()))
+    if args.figure:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(5, 3.6))
+        for label, (rho, pressure) in zip(labels, curves, strict=True):
+            ax.semilogy(rho, np.maximum(pressure, 1e-12), ".-", ms=3, lw=0.8, label=label)
+        ax.set_xlabel(r"$\rho$")
+        ax.set_ylabel("P")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(args.figure, dpi=150)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,44 @@
+"""analysis/first_compressions.py: the rows are the run's own tables, P interpolated."""
+
+import csv
+import runpy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from openmm_rings.cli import main as cli
+from openmm_rings.io import read_observables
+
+SCRIPT = Path(__file__).resolve().parents[2] / "analysis" / "first_compressions.py"
+
+
+@pytest.fixture(scope="module")
+def analysed(every_step_run):
+    assert cli(["analyze", str(every_step_run), "--no-figures"]) == 0
+    return every_step_run
+
+
+def test_rows_repeat_the_runs_tables(analysed, tmp_path):
+    obs = read_observables(analysed / "observables.csv")
+    branch = next(csv.DictReader(open(analysed / "analysis" / "branches.csv")))
+    k = len(obs["rho"]) // 2  # P at a step's own density is that step's P
+    out = tmp_path / "rows.csv"
+    script = runpy.run_path(str(SCRIPT))
+    assert script["main"]([str(analysed), str(analysed), "--labels", "a", "b", "--out",
+                           str(out), "--densities", str(obs["rho"][k]),
+                           "--figure", str(tmp_path / "p.png")]) == 0
+    rows = list(csv.DictReader(open(out)))
+    assert [r["run"] for r in rows] == ["a", "b"]
+    assert float(rows[0]["rho_J"]) == pytest.approx(float(branch["rho_J"]), rel=1e-12)
+    assert int(rows[0]["steps"]) == int(branch["steps"])
+    assert float(rows[0][f"P({obs['rho'][k]:g})"]) == pytest.approx(obs["P"][k], rel=1e-4)
+    assert float(rows[0]["wall_s"]) == pytest.approx(np.sum(obs["wall_s"][obs["leg"] == 0]))
+    assert (tmp_path / "p.png").stat().st_size > 0
+
+
+def test_labels_must_match_the_runs(analysed, tmp_path, capsys):
+    script = runpy.run_path(str(SCRIPT))
+    assert script["main"]([str(analysed), "--labels", "a", "b", "--out",
+                           str(tmp_path / "x.csv")]) == 2
+    assert "--labels" in capsys.readouterr().err
