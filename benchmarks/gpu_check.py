@@ -3,7 +3,9 @@
 States: the committed jammed packing (benchmarks/data/jammed_M0_64x32_seed1.npz, N = 2048,
 P = 0.078) tiled k x k (k = 2: N = 8,192; k = 7: N = 100,352), every monomer nudged by
 1e-3 (seeded) to break the copy's periodicity. For each size: the default minimization
-(device FIRE -> Newton polish -> certification) of the nudged tile, then one affine step
+(on CUDA: device FIRE -> Newton polish -> certification; ``--polish newton`` takes the
+same path on another platform, where the default would be the CPU's trust-region step)
+of the nudged tile, then one affine step
 L -> 0.9995 L from that minimum; and, at the smaller size, a chain of ``--chain`` such
 steps. Every result is re-measured with the numpy float64 evaluator (|F|_2 < 1e-7) and
 must be certified a minimum; the script exits 1 if any is not.
@@ -33,6 +35,8 @@ def parse(argv):
     parser.add_argument("--platform", default="CUDA")
     parser.add_argument("--tiles", default="2,7", help="k of each k x k tile")
     parser.add_argument("--chain", type=int, default=20, help="steps of the chain (0: none)")
+    parser.add_argument("--polish", default="auto", help="second-order stage (Minimizer's "
+                        "polish; default: the platform's default)")
     parser.add_argument("--alpha", type=float, default=0.9995)
     parser.add_argument("--out", type=Path, default=Path("gpu_check.json"))
     return parser.parse_args(argv)
@@ -66,6 +70,7 @@ def row(assembly, result, size, kind, step=None):
     """One JSON row, re-measured in float64; ``ok`` = below tolerance and a minimum."""
     check = assembly.evaluate(result.positions, result.box_length)
     out = {"n_monomers": size, "kind": kind, "step": step,
+           "method": result.method,
            "iterations": result.iterations, "newton_solves": result.newton_solves,
            "escapes": result.escapes, "wall_s": result.wall_time,
            "stages_s": result.stage_times, "fnorm_float64": check.fnorm,
@@ -83,7 +88,8 @@ def main(argv=None):
     rows, t_start = [], time.perf_counter()
     for index, k in enumerate(int(v) for v in args.tiles.split(",")):
         assembly, positions, length = tiled(k)
-        minimizer = Minimizer(assembly, platform=args.platform, max_iterations=400000)
+        minimizer = Minimizer(assembly, platform=args.platform, max_iterations=400000,
+                              polish=args.polish)
         result = minimizer.minimize(positions, length, FTOL)
         rows.append(row(assembly, result, assembly.n_monomers, "nudged tile"))
         state, old = result.positions, length
