@@ -86,15 +86,9 @@ class TrustRegionNewton:
         self._factor = PatternFactor()
 
     def run(self, positions, evaluation, box_length, ftol):
-        """Minimize from ``positions`` (whose float64 ``evaluation`` is given).
-
-        Parameters
-        ----------
-        positions : ndarray, shape (N, 3)
-            Wrapped, z = 0.
-        evaluation : openmm_rings.reference.Evaluation
-        box_length : float
-        ftol : float
+        """Minimize from ``positions`` (wrapped, z = 0; its float64 ``evaluation`` given)
+        to |F|_2 < ``ftol`` in a box of side ``box_length``: the interface of
+        :meth:`openmm_rings.minimize.newton.NewtonPolish.run`.
 
         Returns
         -------
