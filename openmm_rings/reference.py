@@ -159,8 +159,25 @@ def evaluate(topology, constants, positions, box_length, pairs=None):
     BondBrokenError
         If any bond is at or beyond R_F, where FENE diverges.
     """
-    pair, bond, angle = terms(topology, constants, positions, box_length, pairs)
-    n = topology.n_monomers
+    return sum_terms(*terms(topology, constants, positions, box_length, pairs),
+                     topology.n_monomers, box_length)
+
+
+def sum_terms(pair, bond, angle, n, box_length):
+    """The :class:`Evaluation` of terms computed by :func:`terms`.
+
+    Parameters
+    ----------
+    pair, bond : openmm_rings.potential.CentralTerms
+    angle : openmm_rings.potential.bending.AngleTerms
+    n : int
+        Monomers.
+    box_length : float
+
+    Returns
+    -------
+    Evaluation
+    """
     forces = np.zeros((n, 2))
     w_monomer = np.zeros(n)
     e_wca, w_wca = _add_central(pair, forces, w_monomer)

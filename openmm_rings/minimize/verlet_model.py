@@ -53,13 +53,12 @@ class VerletModel:
         self.pattern = None
         self._origin = None
         self._box_length = None
+        self._last = None
 
     def evaluate(self, positions, box_length):
         """:class:`openmm_rings.reference.Evaluation` of ``positions`` (N, 3), wrapped."""
-        self._ensure(positions, box_length)
-        asm = self.assembly
-        return reference.evaluate(asm.topology, asm.constants, positions, box_length,
-                                  self._pairs)
+        terms = self._terms(positions, box_length)
+        return reference.sum_terms(*terms, self.assembly.n_monomers, box_length)
 
     def upper_hessian(self, positions, box_length):
         """The Hessian's upper triangle (diagonal included) on this build's pattern.
@@ -69,17 +68,29 @@ class VerletModel:
         scipy.sparse.csc_matrix, shape (2N, 2N)
             Same ``indices`` and ``indptr`` for every call between two builds.
         """
-        self._ensure(positions, box_length)
-        asm = self.assembly
-        _, _, blocks = block_contributions(
-            *reference.terms(asm.topology, asm.constants, positions, box_length, self._pairs))
+        _, _, blocks = block_contributions(*self._terms(positions, box_length))
         data = np.bincount(self._slots, blocks.reshape(-1)[self._kept], len(self._indices))
-        n = 2 * asm.n_monomers
+        n = 2 * self.assembly.n_monomers
         return sp.csc_matrix((data, self._indices, self._indptr), shape=(n, n))
 
     def diagonal_slots(self):
         """Indices of the diagonal entries in the data of :meth:`upper_hessian`, shape (2N,)."""
         return self._diagonal
+
+    def _terms(self, positions, box_length):
+        """:func:`openmm_rings.reference.terms` on the candidate pairs; the last state's
+        are kept, so that the Hessian of a state just evaluated (an accepted trial step)
+        does not compute them again."""
+        last = self._last
+        if (last is not None and last[1] == box_length
+                and np.array_equal(last[0], positions)):
+            return last[2]
+        self._ensure(positions, box_length)
+        asm = self.assembly
+        terms = reference.terms(asm.topology, asm.constants, positions, box_length,
+                                self._pairs)
+        self._last = (np.array(positions, dtype=float), box_length, terms)
+        return terms
 
     def _ensure(self, positions, box_length):
         xy = np.asarray(positions, dtype=float)[:, :2]
