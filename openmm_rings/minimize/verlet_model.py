@@ -6,9 +6,10 @@ evaluation to the next as long as no monomer has moved more than half the skin s
 list was built: the WCA candidate pairs (every pair within r_c + skin at the build), and
 with them the positions of the Hessian's nonzero entries. This module keeps both:
 
-- the energy and forces are :func:`openmm_rings.reference.evaluate` on the candidate
-  pairs (WCA is exactly zero past the cutoff, so the sums are the same as over the pairs
-  within the cutoff; no KD-tree per evaluation);
+- the energy and forces are :func:`openmm_rings.reference.terms` on the candidate pairs,
+  summed by :func:`openmm_rings.reference.sum_terms` (WCA is exactly zero past the
+  cutoff, so the sums are the same as over the pairs within the cutoff; no KD-tree per
+  evaluation), and the terms of the last state are kept for its Hessian;
 - the Hessian is returned as the upper triangle in CSC form on a pattern fixed per build
   (entries of pairs past the cutoff are explicit zeros), its values summed from the
   terms' 2 x 2 blocks (:func:`openmm_rings.hessian.block_contributions`) by one
