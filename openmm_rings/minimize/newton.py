@@ -35,6 +35,18 @@ from openmm_rings.minimize.factor import SymmetricFactor
 CONVERGED, STALLED, INDEFINITE, BUDGET = "converged", "no step accepted", "not descent", "budget"
 
 
+def vector_dot(a, b):
+    """a . b of two float64 vectors, summed by numpy itself rather than by BLAS.
+
+    OpenBLAS threads ``ddot`` for long vectors: at 2 x 10^4 entries (10,000 monomers)
+    one product took 250 us against 19 us on one thread on the 2-core benchmark machine
+    (far more while other processes held the cores: 28 % of a trust-region step's time),
+    and its partial sums, hence the last bits, depend on the thread count. ``einsum``
+    without ``optimize`` does not call BLAS.
+    """
+    return float(np.einsum("i,i->", a, b))
+
+
 @dataclass(frozen=True, eq=False)
 class PolishOutcome:
     """What the polish stage returned.
@@ -138,7 +150,8 @@ class NewtonPolish:
             g = -ev.forces[:, :2]
             g = (g - g.mean(axis=0)).ravel()
             p = -factor.solve(g)
-            trial, t, tried = self._line_search(x, ev, p.reshape(-1, 2), g @ p, box_length)
+            trial, t, tried = self._line_search(x, ev, p.reshape(-1, 2), vector_dot(g, p),
+                                                       box_length)
             evaluations += tried
             if trial is None:
                 mu *= 10.0

@@ -33,7 +33,13 @@ import numpy as np
 from openmm_rings.errors import BondBrokenError
 from openmm_rings.geometry import wrap
 from openmm_rings.minimize.factor import PatternFactor
-from openmm_rings.minimize.newton import BUDGET, CONVERGED, STALLED, PolishOutcome
+from openmm_rings.minimize.newton import (
+    BUDGET,
+    CONVERGED,
+    STALLED,
+    PolishOutcome,
+    vector_dot,
+)
 from openmm_rings.minimize.verlet_model import VerletModel
 
 
@@ -126,7 +132,8 @@ class TrustRegionNewton:
                 mu *= 4.0
                 continue
             hp = upper @ p + upper.T @ p - upper.data[diagonal] * p  # H p
-            change = (g @ p + 0.5 * (p @ hp), g @ g - np.sum((g + hp) ** 2))
+            gg = vector_dot(g, g)
+            change = (vector_dot(g, p) + 0.5 * vector_dot(p, hp), gg - np.sum((g + hp) ** 2))
             trial = self._trial(x, step, box_length)
             evaluations += 1
             noise = noise_floor + self.energy_rounding * abs(ev.energy)
@@ -171,6 +178,6 @@ def _accept(ev, g, trial, change, noise):
         rho = (new.energy - ev.energy) / predicted
         return rho > 1e-3, rho
     f = new.forces[:, :2]
-    actual = g @ g - np.sum((f - f.mean(axis=0)) ** 2)
+    actual = vector_dot(g, g) - np.sum((f - f.mean(axis=0)) ** 2)
     rho = actual / decrease if decrease > 0 else -1.0
     return bool(rho > 1e-3 and new.energy <= ev.energy + noise), rho

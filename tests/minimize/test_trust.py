@@ -125,3 +125,18 @@ def test_restart_makes_runs_repeat_bit_for_bit(jammed_minimum, step):
                                                                                second_length)
     assert again.converged and again.newton_solves == fresh.newton_solves
     np.testing.assert_array_equal(again.positions, fresh.positions)
+
+
+def test_vector_dot_is_the_exactly_rounded_product_to_a_few_ulps():
+    """The BLAS-free dot of the trust stage (``newton.vector_dot``) against math.fsum of
+    the products (exactly rounded), on vectors long enough for OpenBLAS to thread."""
+    import math
+
+    from openmm_rings.minimize.newton import vector_dot
+
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(size=30000), rng.normal(size=30000)
+    exact = math.fsum(a * b)
+    scale = math.fsum(np.abs(a * b))
+    assert abs(vector_dot(a, b) - exact) < 1e-14 * scale
+    assert vector_dot(a, a) == pytest.approx(math.fsum(a * a), rel=1e-14)
