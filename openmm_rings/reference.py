@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from openmm_rings.errors import BondBrokenError
-from openmm_rings.geometry import minimum_image, wrap
+from openmm_rings.geometry import minimum_image, row_dot, wrap
 from openmm_rings.potential import CentralTerms, bending, fene, wca
 
 
@@ -122,7 +122,7 @@ def terms(topology, constants, positions, box_length, pairs=None):
     pair = CentralTerms.evaluate(wca, pairs, d, constants)
     bonds = topology.bonds
     d = minimum_image(xy[bonds[:, 0]] - xy[bonds[:, 1]], box_length)
-    r = np.sqrt(np.sum(d * d, axis=1))
+    r = np.sqrt(row_dot(d, d))
     broken = r >= constants.bond_r_max
     if broken.any():
         raise BondBrokenError(bonds[broken], r[broken], constants.bond_r_max)

@@ -31,7 +31,7 @@ mu s: the certification stage (:mod:`.certify`) decides.
 import numpy as np
 
 from openmm_rings.errors import BondBrokenError
-from openmm_rings.geometry import wrap
+from openmm_rings.geometry import row_dot, wrap
 from openmm_rings.minimize.factor import PatternFactor
 from openmm_rings.minimize.newton import (
     BUDGET,
@@ -128,7 +128,7 @@ class TrustRegionNewton:
             g = (g - g.mean(axis=0)).ravel()  # the total force is zero analytically
             p = -self._factor.solve(g)
             step = p.reshape(-1, 2)
-            if np.max(np.sum(step * step, axis=1)) > self.max_step**2:
+            if np.max(row_dot(step, step)) > self.max_step**2:
                 mu *= 4.0
                 continue
             hp = upper @ p + upper.T @ p - upper.data[diagonal] * p  # H p

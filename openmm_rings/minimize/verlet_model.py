@@ -25,7 +25,7 @@ import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
 from openmm_rings import reference
-from openmm_rings.geometry import minimum_image, wrap
+from openmm_rings.geometry import minimum_image, row_dot, wrap
 from openmm_rings.hessian import block_contributions
 
 
@@ -97,7 +97,7 @@ class VerletModel:
         xy = np.asarray(positions, dtype=float)[:, :2]
         if self._origin is not None and box_length == self._box_length:
             moved = minimum_image(xy - self._origin, box_length)
-            if np.max(np.sum(moved * moved, axis=1)) < (0.5 * self.skin) ** 2:
+            if np.max(row_dot(moved, moved)) < (0.5 * self.skin) ** 2:
                 return
         self._build(wrap(xy, box_length), float(box_length))
 

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from openmm_rings.geometry import row_dot
+
 EXPRESSION = "K*(1+cos(theta))"
 """OpenMM energy of one angle (``CustomAngleForce`` with the per-angle parameter K)."""
 
@@ -58,10 +60,10 @@ class AngleTerms:
 
     @property
     def _norms(self):
-        uu = np.sum(self.u * self.u, axis=1)
-        vv = np.sum(self.v * self.v, axis=1)
+        uu = row_dot(self.u, self.u)
+        vv = row_dot(self.v, self.v)
         a = 1.0 / np.sqrt(uu * vv)
-        return uu, vv, a, np.sum(self.u * self.v, axis=1) * a
+        return uu, vv, a, row_dot(self.u, self.v) * a
 
     def energy(self):
         """U of each angle, shape (M,)."""
@@ -77,7 +79,7 @@ class AngleTerms:
     def virials(self):
         """(r_a - r_b) . F_a + (r_c - r_b) . F_c of each angle, shape (M,)."""
         f_a, f_c = self.forces()
-        return np.sum(self.u * f_a, axis=1) + np.sum(self.v * f_c, axis=1)
+        return row_dot(self.u, f_a) + row_dot(self.v, f_c)
 
     def hessian_pairs(self):
         """The 2 x 2 blocks of the Hessian over (r_a, r_b, r_c), by monomer pair.

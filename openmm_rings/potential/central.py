@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from openmm_rings.geometry import row_dot
+
 
 @dataclass(frozen=True, eq=False)
 class CentralTerms:
@@ -39,7 +41,7 @@ class CentralTerms:
     @classmethod
     def evaluate(cls, term, pairs, d, constants):
         """Evaluate ``term.phi`` on the pairs' separations ``d``, shape (M, 2)."""
-        energy, dphi, d2phi = term.phi(np.sum(d * d, axis=1), constants)
+        energy, dphi, d2phi = term.phi(row_dot(d, d), constants)
         return cls(pairs, d, energy, dphi, d2phi)
 
     def forces_on_first(self):
@@ -48,7 +50,7 @@ class CentralTerms:
 
     def virials(self):
         """r . F of each pair, shape (M,)."""
-        return -2.0 * self.dphi * np.sum(self.d * self.d, axis=1)
+        return -2.0 * self.dphi * row_dot(self.d, self.d)
 
     def hessian_blocks(self):
         """2 x 2 blocks h = d^2 U / dd dd^T of each pair, shape (M, 2, 2)."""
