@@ -183,13 +183,12 @@ def _report_resume(run, out):
         written = int(rows[-1]) if len(rows) else step
     except (OSError, ValueError):  # a table cut mid-row: the resume truncates it anyway
         written = step
-    redone = ""
-    if written > step:
-        redone = f", redoing step {written}" if written == step + 1 else (
-            f", redoing steps {step + 1}-{written}")
+    redone = "" if written <= step else f", redoing step {written}" if written == step + 1 \
+        else f", redoing steps {step + 1}-{written}"
+    added = "".join(f"; new field {f} = {v!r} (its default)" for f, v in run.added_fields)
     print(
         f"{out}: resuming from step {step} of {run.total_steps} (the last checkpoint"
-        f"{redone}); {run.total_steps - step} steps or fewer to go",
+        f"{redone}); {run.total_steps - step} steps or fewer to go{added}",
         flush=True,
     )
 

@@ -99,3 +99,58 @@ def adopt_seed(protocol, protocol_path, stored):
         given = yaml.safe_load(Path(protocol_path).read_text()).get("system", {})
         if "seed" not in (given or {}):
             protocol["system"]["seed"] = stored["system"]["seed"]
+
+
+def added_fields(stored, current, where, prefix=""):
+    """The fields ``current`` has and ``stored`` lacks, if that is all that differs.
+
+    A run directory keeps the protocol resolved when the run began (every default filled
+    in). An option added to the code later, with the old behaviour as its default, gives
+    the same file a resolution with one more field; such a run may be resumed. Any field
+    whose value changed, or that the code no longer has, may not.
+
+    Parameters
+    ----------
+    stored, current : dict
+        Resolved protocols: the run directory's and the protocol file's now.
+    where : str
+        Where ``stored`` was read from (for the message).
+    prefix : str
+        Dotted path of the mappings compared (used in recursion).
+
+    Returns
+    -------
+    list of (str, object)
+        Dotted field and value of every added field.
+
+    Raises
+    ------
+    ParameterError
+        Naming the first field that changed or disappeared.
+    """
+    added = []
+    for key in sorted(set(stored) | set(current), key=str):
+        field = f"{prefix}{key}"
+        if key not in current:
+            raise ParameterError("--resume", f"the protocol stored in {where} has {field}, "
+                                             "which is no longer a protocol field")
+        if key not in stored:
+            added.append((field, current[key]))
+            continue
+        old, new = stored[key], current[key]
+        if isinstance(old, dict) and isinstance(new, dict):
+            added += added_fields(old, new, where, f"{field}.")
+        elif _same_length_mappings(old, new):
+            for i, (a, b) in enumerate(zip(old, new, strict=True)):
+                added += added_fields(a, b, where, f"{field}[{i}].")
+        elif old != new:
+            raise ParameterError("--resume", f"the protocol file differs from the protocol "
+                                             f"stored in {where}: {field} is {new!r} there, "
+                                             f"{old!r} in the run")
+    return added
+
+
+def _same_length_mappings(old, new):
+    """Whether two values are lists of mappings of the same length (schedule items)."""
+    return (isinstance(old, list) and isinstance(new, list) and len(old) == len(new)
+            and all(isinstance(item, dict) for item in old + new))

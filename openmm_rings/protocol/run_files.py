@@ -138,6 +138,11 @@ class RunFiles:
             },
             meta,
         )
+        if self.upgraded_from is not None:  # the checkpoint now carries the new hash
+            io.atomic_write_text(
+                self.directory / PROTOCOL_FILE, yaml.safe_dump(self.protocol, sort_keys=False)
+            )
+            self.upgraded_from = None
         self._write_status(cursor, unconverged, "running")
 
     def protocol_hash(self):

@@ -34,10 +34,12 @@ from openmm_rings.io.rundir import is_done, read_fork_origin, read_protocol
 from openmm_rings.minimize import Minimizer
 from openmm_rings.protocol.observe import COLUMNS, state_observables
 from openmm_rings.protocol.prepare import (
+    added_fields,
     adopt_seed,
     build_assembly,
     holds_files,
     load_protocol,
+    protocol_hash,
 )
 from openmm_rings.protocol.progress import Progress
 from openmm_rings.protocol.run_files import STATUS_LOCK, RunFiles
@@ -65,6 +67,10 @@ class Run(RunFiles):
     def __init__(self, protocol, directory, platform=None):
         self.protocol = protocol
         self.directory = Path(directory)
+        self.upgraded_from = None
+        """On a resume whose stored protocol lacks fields the code has since gained
+        (:func:`added_fields`): the stored protocol, until the next checkpoint."""
+        self.added_fields = []
         self.platform = platform or protocol["step"]["platform"]
         self.requested_platform = self.platform
         self.assembly = build_assembly(protocol)
@@ -106,9 +112,10 @@ class Run(RunFiles):
             stored = read_protocol(directory)
             adopt_seed(protocol, protocol_path, stored)
             if protocol != stored:
-                raise ParameterError(
-                    "--resume", f"{protocol_path} differs from the protocol stored in {stored_path}"
-                )
+                run = cls(protocol, directory, platform)
+                run.added_fields = added_fields(stored, protocol, stored_path)
+                run.upgraded_from = stored
+                return run
         elif holds_files(directory):
             raise ParameterError(
                 "--out",
@@ -299,7 +306,10 @@ class Run(RunFiles):
 
     def _restore(self):
         arrays, meta = io.load_checkpoint(self.directory / CHECKPOINT_FILE)
-        if meta["protocol_sha256"] != self.protocol_hash():
+        known = {self.protocol_hash()}
+        if self.upgraded_from is not None:
+            known.add(protocol_hash(self.upgraded_from))
+        if meta["protocol_sha256"] not in known:
             raise ParameterError("--resume", "the checkpoint belongs to another protocol")
         if not np.array_equal(arrays["ring_sizes"], self.assembly.ring_sizes):
             raise RuntimeError("checkpoint rings differ from the regenerated assembly")
