@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from openmm_rings import io
+from openmm_rings.analysis.curves import COMPRESSION, JAMMING_PRESSURE
 from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
@@ -254,7 +255,10 @@ class Run(RunFiles):
             state["unconverged"] += int(not result.converged)
             row = self._row(cursor, planned.leg, planned.direction, result)
             state["observables"].append(row)
-            if self._keeps_frame(cursor, planned.ends_leg):
+            jams = planned.direction == COMPRESSION and state["pressure"] <= JAMMING_PRESSURE \
+                < row["P"]
+            state["pressure"] = row["P"]
+            if self._keeps_frame(cursor, planned.ends_leg, jams):
                 self.write_frame(state["trajectory"], state["positions"], row)
             progress.update(row)
             if planned.ends_leg:
@@ -298,6 +302,7 @@ class Run(RunFiles):
             "trajectory": trajectory,
         }
         row = self._row(cursor, 0, 0, result)
+        state["pressure"] = row["P"]
         state["observables"].append(row)
         self.write_frame(state["trajectory"], state["positions"], row)
         self._checkpoint(state)
@@ -313,13 +318,14 @@ class Run(RunFiles):
             raise ParameterError("--resume", "the checkpoint belongs to another protocol")
         if not np.array_equal(arrays["ring_sizes"], self.assembly.ring_sizes):
             raise RuntimeError("checkpoint rings differ from the regenerated assembly")
+        table = self.directory / OBSERVABLES_FILE
+        observables = io.ObservablesWriter.resume(table, COLUMNS, meta["rows"])
         return {
             "cursor": Cursor(**meta["cursor"]),
             "positions": arrays["positions"],
+            "pressure": float(io.read_observables(table)["P"][-1]),  # of the checkpoint's step
             "unconverged": meta["unconverged"],
-            "observables": io.ObservablesWriter.resume(
-                self.directory / OBSERVABLES_FILE, COLUMNS, meta["rows"]
-            ),
+            "observables": observables,
             "trajectory": self._resume_frames(meta["frames"]),
         }
 
@@ -339,9 +345,9 @@ class Run(RunFiles):
         )
         return row
 
-    def _keeps_frame(self, cursor, ends_leg):
+    def _keeps_frame(self, cursor, ends_leg, jams):
         output = self.protocol["output"]
-        if ends_leg and output["turning_points"]:
+        if (ends_leg and output["turning_points"]) or (jams and output["jamming_frames"]):
             return True
         if output["every"] and cursor.step % output["every"] == 0:
             return True

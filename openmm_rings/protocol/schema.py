@@ -108,6 +108,7 @@ _SECTIONS = {
     "output": {
         "every": _Field(int, 1, lambda x: x >= 0, ">= 0 (0: no periodic frames)"),
         "turning_points": _Field(bool, True),
+        "jamming_frames": _Field(bool, False),
         "precise_frames": _Field(bool, True),
         "checkpoint_every": _Field(int, 50, lambda x: x >= 1, ">= 1"),
     },

@@ -92,3 +92,4 @@ def test_a_checkpoint_of_neither_protocol_is_refused(tiny_protocol, tmp_path, mo
     io.save_checkpoint(out / "checkpoint.npz", arrays, meta)
     assert main(["run", str(tiny_protocol), "--out", str(out), "--resume"]) == 2
     assert "another protocol" in capsys.readouterr().err
+

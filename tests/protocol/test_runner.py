@@ -303,3 +303,24 @@ def test_a_run_stopped_during_equilibration_starts_afresh_on_resume(
     reference = read_observables(finished_run / "observables.csv")
     for column in COMPARED:
         np.testing.assert_array_equal(resumed[column], reference[column], err_msg=column)
+
+
+def test_jamming_frames_keep_the_frame_of_each_crossing_compression_step(tmp_path):
+    """``output.jamming_frames``: with no other frames asked for, the trajectory holds the
+    start, each leg's end and exactly the compression steps whose P crosses 1e-6 from at
+    or below it (read from observables.csv independently)."""
+    from .conftest import TINY
+
+    path = tmp_path / "jam.yaml"
+    path.write_text(TINY.replace("{every: 5, densities: [0.55], checkpoint_every: 4}",
+                                 "{every: 0, turning_points: false, jamming_frames: true,"
+                                 " checkpoint_every: 4}"))
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    table = read_observables(out / "observables.csv")
+    p, direction = np.asarray(table["P"]), np.asarray(table["direction"])
+    crossing = [int(s) for s, a, b, d in zip(table["step"][1:], p[:-1], p[1:], direction[1:],
+                                              strict=True) if d == 1 and a <= 1e-6 < b]
+    assert len(crossing) >= 2  # the first compression and a later one
+    frames = read_frames(out / "trajectory.nc")
+    assert sorted(int(s) for s in frames["step"]) == [0] + crossing
