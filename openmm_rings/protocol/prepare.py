@@ -154,3 +154,20 @@ def _same_length_mappings(old, new):
     """Whether two values are lists of mappings of the same length (schedule items)."""
     return (isinstance(old, list) and isinstance(new, list) and len(old) == len(new)
             and all(isinstance(item, dict) for item in old + new))
+
+
+def sets_field(path, field):
+    """Whether the protocol file at ``path`` sets the dotted ``field`` itself (rather than
+    leaving it to its default); ``schedule[0].to`` style indices are followed."""
+    node = yaml.safe_load(Path(path).read_text())
+    for part in field.split("."):
+        name, _, index = part.partition("[")
+        if not isinstance(node, dict) or name not in node:
+            return False
+        node = node[name]
+        if index:
+            position = int(index.rstrip("]"))
+            if not isinstance(node, list) or position >= len(node):
+                return False
+            node = node[position]
+    return True

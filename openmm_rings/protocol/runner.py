@@ -41,6 +41,7 @@ from openmm_rings.protocol.prepare import (
     holds_files,
     load_protocol,
     protocol_hash,
+    sets_field,
 )
 from openmm_rings.protocol.progress import Progress
 from openmm_rings.protocol.run_files import STATUS_LOCK, RunFiles
@@ -115,6 +116,12 @@ class Run(RunFiles):
             if protocol != stored:
                 run = cls(protocol, directory, platform)
                 run.added_fields = added_fields(stored, protocol, stored_path)
+                for field, _ in run.added_fields:
+                    if sets_field(protocol_path, field):
+                        raise ParameterError("--resume", (
+                            f"{protocol_path} sets {field}, which the run in {directory} "
+                            "began without: leave it out to resume (its default is the "
+                            "behaviour the run had), or start a new run"))
                 run.upgraded_from = stored
                 return run
         elif holds_files(directory):

@@ -93,3 +93,20 @@ def test_a_checkpoint_of_neither_protocol_is_refused(tiny_protocol, tmp_path, mo
     assert main(["run", str(tiny_protocol), "--out", str(out), "--resume"]) == 2
     assert "another protocol" in capsys.readouterr().err
 
+
+
+def test_a_new_field_set_in_the_file_is_refused(tiny_protocol, tmp_path, monkeypatch, capsys):
+    """Only a field left to its default may join a resumed run: a value written in the
+    file would change the run's behaviour half-way."""
+    out = tmp_path / "old"
+    _interrupted_run(tiny_protocol, out, monkeypatch)
+    _as_if_written_before(out, lambda p: p["output"].pop("jamming_frames"))
+    before = (out / "observables.csv").read_bytes()
+    edited = tmp_path / "edited.yaml"
+    text = tiny_protocol.read_text()
+    edited.write_text(text.replace("checkpoint_every: 4}", "checkpoint_every: 4, "
+                                                           "jamming_frames: true}"))
+    capsys.readouterr()
+    assert main(["run", str(edited), "--out", str(out), "--resume"]) == 2
+    assert "sets output.jamming_frames" in capsys.readouterr().err
+    assert (out / "observables.csv").read_bytes() == before
