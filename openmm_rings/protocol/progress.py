@@ -15,7 +15,10 @@ class Progress:
     Parameters
     ----------
     total : int
-        Expected number of steps (an upper bound when limit cycles may end early).
+        Expected number of steps.
+    upper_bound : bool
+        Whether ``total`` is only an upper bound (``until`` blocks may stop at a limit
+        cycle long before their ``max_cycles``): the ETA is then shown as "<=".
     stream : file, optional
         Defaults to ``sys.stderr``.
     interval : float
@@ -24,8 +27,9 @@ class Progress:
         Minimum seconds between progress lines when not on a terminal.
     """
 
-    def __init__(self, total, stream=None, interval=0.2, log_interval=60.0):
+    def __init__(self, total, stream=None, interval=0.2, log_interval=60.0, upper_bound=False):
         self.total = max(int(total), 1)
+        self.upper_bound = bool(upper_bound)
         self.stream = stream if stream is not None else sys.stderr
         self.interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.interval = interval
@@ -74,13 +78,15 @@ class Progress:
         rate = done / (now - t0) if now > t0 and done > 0 else 0.0
         left = self.total - row["step"]
         eta = _clock(left / rate) if rate > 0 else "--:--"
+        eta = f"<= {eta}" if self.upper_bound and rate > 0 else eta
+        speed = f"{rate:.2f} steps/s" if rate >= 1.0 or rate == 0 else f"{1.0 / rate:.0f} s/step"
         width = 20
         filled = int(width * min(row["step"] / self.total, 1.0))
         flag = "" if row["converged"] else " NOT CONVERGED"
         return (
             f"[{'#' * filled}{'.' * (width - filled)}] step {row['step']}/{self.total} "
             f"cycle {row['cycle']} rho {row['rho']:.5f} P {row['P']:.3e} "
-            f"|F| {row['fnorm']:.1e}{flag} {rate:.2f} steps/s ETA {eta}"
+            f"|F| {row['fnorm']:.1e}{flag} {speed} ETA {eta}"
         )
 
 

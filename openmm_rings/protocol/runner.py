@@ -180,7 +180,9 @@ class Run(RunFiles):
         # Ctrl-C and the CLI's SIGTERM handler raise), at whatever stage (building the
         # minimizer, equilibration, restoring, a step), leaves status.json saying
         # "failed" and why; a resumed run says "running" from its first moment.
-        progress = progress if progress is not None else Progress(self.total_steps)
+        bounded = any("until" in item for item in self.protocol["schedule"])
+        progress = progress if progress is not None else Progress(self.total_steps,
+                                                                  upper_bound=bounded)
         state = None
         self._running = True
         try:

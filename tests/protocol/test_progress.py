@@ -52,3 +52,23 @@ def test_terminal_redraws_one_line(monkeypatch):
     text = stream.getvalue()
     assert text.count("\r") == 3 and "\n" not in text
     assert "step 3/10" in text.split("\r")[-1]
+
+
+def test_slow_steps_show_seconds_per_step_and_a_bounded_eta(monkeypatch):
+    """A 100-ring step takes minutes: the rate reads 's/step', and under an ``until``
+    block (total steps an upper bound) the ETA is marked '<='."""
+    clock = _Clock()
+    monkeypatch.setattr(progress_module.time, "monotonic", clock)
+    stream = io.StringIO()
+    bar = Progress(100, stream=stream, log_interval=60.0, upper_bound=True)
+    for step in range(1, 4):
+        clock.now += 250.0
+        bar.update(_row(step))
+    line = stream.getvalue().splitlines()[-1]
+    # steps 1 -> 3 in 500 s: 250 s/step, 97 steps left: <= 6:44:10
+    assert "250 s/step" in line and "ETA <= 6:44:10" in line
+    fast = Progress(10, stream=io.StringIO(), log_interval=0.0)
+    fast.update(_row(1))
+    clock.now += 0.5
+    fast.update(_row(2))
+    assert "2.00 steps/s ETA 00:04" in fast.stream.getvalue()
