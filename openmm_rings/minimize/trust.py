@@ -12,10 +12,11 @@ with mu raised fourfold until the factorization has no negative pivot (so H + mu
 positive definite and p a descent direction whatever the curvature) and until no
 monomer moves more than ``max_step``. The step is accepted on the ratio of the actual to
 the predicted energy change, rho = dU / (g . p + p . H p / 2) > 1e-3, and mu follows
-Nielsen's rule (mu x max(1/3, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, 16,
-16, ... after rejected ones): a trust region in the metric of H + mu s I. Contacts
-entering and leaving the WCA cutoff, where H jumps, are what the rejections catch. Where
-the predicted energy change falls below 10x the energy's rounding, the same ratio is
+Nielsen's rule (mu x max(1/10, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, 16,
+16, ... after rejected ones; Nielsen's floor is 1/3): a trust region in the metric of
+H + mu s I. Contacts entering and leaving the WCA cutoff, where H jumps, are what the
+rejections catch. Where the predicted energy change falls below 10x the energy's
+rounding, the same ratio is
 taken of |g|^2 against the model's |g + H p|^2, the energy not allowed to rise beyond
 rounding (energies alone cannot steer the last decades, which is why OpenMM's L-BFGS
 stalls; with H + mu s I positive definite, |g| is a valid merit function there).
@@ -64,6 +65,13 @@ class TrustRegionNewton:
     """
 
     name = "trust"
+
+    fastest_decrease = 0.1
+    """Smallest factor mu is multiplied by after an accepted step. Nielsen's 1/3 regrows
+    the steps slowly after each run of rejections (contacts entering the cutoff): 1/10
+    took 29 % fewer solves on the touching steps 1-4 of the 25-ring chain, 13 % on a
+    touching step of the 100-ring run, 11-12 % on jammed ones (benchmarks/RESULTS.md);
+    1/30 and 1/100 were not better on all of them."""
 
     energy_rounding = 2e-15
     """Relative rounding error assumed for a float64 energy sum (:func:`_accept`): every
@@ -141,7 +149,7 @@ class TrustRegionNewton:
             if accepted:
                 x, ev = trial
                 upper = None
-                mu = max(mu * max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3), 1e-12)
+                mu = max(mu * max(self.fastest_decrease, 1.0 - (2.0 * rho - 1.0) ** 3), 1e-12)
                 nu = 2.0
             else:
                 mu *= nu
