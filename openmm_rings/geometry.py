@@ -43,7 +43,6 @@ def regular_polygon(n_monomers, bond_length, center=(0.0, 0.0), angle=0.0):
     return np.asarray(center, dtype=float) + r * np.column_stack([np.cos(t), np.sin(t)])
 
 
-
 def row_dot(a, b):
     """Row-wise dot products of two (M, 2) arrays, shape (M,).
 
@@ -53,6 +52,7 @@ def row_dot(a, b):
     model evaluates it ~8 times per evaluation.
     """
     return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]
+
 
 def wrap(positions, box_length):
     """Wrap coordinates into [0, L) (every column; z = 0 is left at 0).

@@ -150,8 +150,8 @@ class NewtonPolish:
             g = -ev.forces[:, :2]
             g = (g - g.mean(axis=0)).ravel()
             p = -factor.solve(g)
-            trial, t, tried = self._line_search(x, ev, p.reshape(-1, 2), vector_dot(g, p),
-                                                       box_length)
+            slope = vector_dot(g, p)
+            trial, t, tried = self._line_search(x, ev, p.reshape(-1, 2), slope, box_length)
             evaluations += tried
             if trial is None:
                 mu *= 10.0

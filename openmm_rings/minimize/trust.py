@@ -16,10 +16,10 @@ Nielsen's rule (mu x max(1/10, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4
 16, ... after rejected ones; Nielsen's floor is 1/3): a trust region in the metric of
 H + mu s I. Contacts entering and leaving the WCA cutoff, where H jumps, are what the
 rejections catch. Where the predicted energy change falls below 10x the energy's
-rounding, the same ratio is
-taken of |g|^2 against the model's |g + H p|^2, the energy not allowed to rise beyond
-rounding (energies alone cannot steer the last decades, which is why OpenMM's L-BFGS
-stalls; with H + mu s I positive definite, |g| is a valid merit function there).
+rounding, the same ratio is taken of |g|^2 against the model's |g + H p|^2, the energy not
+allowed to rise beyond rounding (energies alone cannot steer the last decades, which is
+why OpenMM's L-BFGS stalls; with H + mu s I positive definite, |g| is a valid merit
+function there).
 
 Each step costs one Hessian, one or more numeric refactorizations on a pattern fixed per
 Verlet build (:class:`.verlet_model.VerletModel`, :class:`.factor.PatternFactor`) and one
@@ -145,7 +145,7 @@ class TrustRegionNewton:
             trial = self._trial(x, step, box_length)
             evaluations += 1
             noise = noise_floor + self.energy_rounding * abs(ev.energy)
-            accepted, rho = _accept(ev, g, trial, change, noise)
+            accepted, rho = _accept(ev, gg, trial, change, noise)
             if accepted:
                 x, ev = trial
                 upper = None
@@ -170,13 +170,13 @@ class TrustRegionNewton:
             return None
 
 
-def _accept(ev, g, trial, change, noise):
+def _accept(ev, gg, trial, change, noise):
     """(accepted, rho): the ratio of the actual to the model's change, of the energy where
     its predicted change stands well above rounding, else of |g|^2 (the energy not rising
     beyond rounding).
 
     ``change`` is (predicted energy change g . p + p . H p / 2 < 0, predicted decrease of
-    |g|^2, |g|^2 - |g + H p|^2); ``g`` the gradient (mean removed).
+    |g|^2, |g|^2 - |g + H p|^2); ``gg`` is |g|^2 of the gradient g (mean removed).
     """
     if trial is None:
         return False, -1.0
@@ -186,6 +186,6 @@ def _accept(ev, g, trial, change, noise):
         rho = (new.energy - ev.energy) / predicted
         return rho > 1e-3, rho
     f = new.forces[:, :2]
-    actual = vector_dot(g, g) - np.sum((f - f.mean(axis=0)) ** 2)
+    actual = gg - np.sum((f - f.mean(axis=0)) ** 2)
     rho = actual / decrease if decrease > 0 else -1.0
     return bool(rho > 1e-3 and new.energy <= ev.energy + noise), rho

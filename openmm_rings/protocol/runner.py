@@ -114,15 +114,15 @@ class Run(RunFiles):
             stored = read_protocol(directory)
             adopt_seed(protocol, protocol_path, stored)
             if protocol != stored:
-                run = cls(protocol, directory, platform)
-                run.added_fields = added_fields(stored, protocol, stored_path)
-                for field, _ in run.added_fields:
+                added = added_fields(stored, protocol, stored_path)
+                for field, _ in added:
                     if sets_field(protocol_path, field):
                         raise ParameterError("--resume", (
                             f"{protocol_path} sets {field}, which the run in {directory} "
                             "began without: leave it out to resume (its default is the "
                             "behaviour the run had), or start a new run"))
-                run.upgraded_from = stored
+                run = cls(protocol, directory, platform)
+                run.added_fields, run.upgraded_from = added, stored
                 return run
         elif holds_files(directory):
             raise ParameterError(
