@@ -133,6 +133,75 @@ def terms(topology, constants, positions, box_length, pairs=None):
     return pair, bond, angle
 
 
+def energy_change(pair, bond, angle, step, constants):
+    """U(x + step) - U(x) summed term by term from the changes of each term's arguments.
+
+    The energy of a ring assembly is a sum of terms of order one (FENE bonds, bending),
+    so two float64 totals differ by rounding of ~1e-15 of the total (1e-10 at 10^4
+    monomers), far above the changes that steer a minimization's last decades. Here each
+    term's change is computed from its separations' changes, never from two energies
+    (:meth:`.potential.CentralTerms.energy_change`,
+    :meth:`.potential.bending.AngleTerms.energy_change`): the error is rounding of the
+    changes themselves, a few 1e-16 of ``scale``.
+
+    Parameters
+    ----------
+    pair, bond, angle
+        The terms of x (:func:`terms`); ``pair`` must hold every pair within the cutoff
+        at x or at x + step.
+    step : ndarray, shape (N, 2)
+        Displacements; for the change to a state stored as floats, the difference of the
+        unwrapped state and x, as floats.
+    constants : openmm_rings.model.ModelConstants
+
+    Returns
+    -------
+    change : float
+    scale : float
+        Sum of the terms' absolute changes, the size of the change's rounding.
+    """
+    step = np.asarray(step, dtype=float)
+    a, b, c = angle.angles.T
+    changes = (
+        pair.energy_change(wca, step[pair.pairs[:, 0]] - step[pair.pairs[:, 1]], constants),
+        bond.energy_change(fene, step[bond.pairs[:, 0]] - step[bond.pairs[:, 1]], constants),
+        angle.energy_change(step[a] - step[b], step[c] - step[b]),
+    )
+    return (float(sum(np.sum(x) for x in changes)),
+            float(sum(np.sum(np.abs(x)) for x in changes)))
+
+
+def change_along(topology, constants, positions, step, box_length, pairs=None):
+    """:func:`energy_change` from ``positions`` along ``step``, on ``pairs`` and the pairs
+    within the cutoff at both ends (periodic KD-trees).
+
+    Parameters
+    ----------
+    topology : openmm_rings.topology.RingTopology
+    constants : openmm_rings.model.ModelConstants
+    positions : ndarray, shape (N, 3) or (N, 2)
+    step : ndarray, shape (N, 2)
+    box_length : float
+    pairs : ndarray of int, shape (M, 2), optional
+        Further candidate pairs (i < j).
+
+    Returns
+    -------
+    change, scale : float
+    """
+    x = wrap(np.asarray(positions, dtype=float)[:, :2], box_length)
+    y = wrap(x + step, box_length)
+    found = [pair_terms(z, box_length, constants)[0] for z in (x, y)]
+    union = union_pairs(topology.n_monomers, *found, *([] if pairs is None else [pairs]))
+    return energy_change(*terms(topology, constants, x, box_length, union), step, constants)
+
+
+def union_pairs(n, *lists):
+    """The sorted union of pair lists (rows (i, j), i < j < n), shape (M, 2)."""
+    keys = np.unique(np.concatenate(lists).astype(np.int64) @ np.array([n, 1]))
+    return np.column_stack(np.divmod(keys, n))
+
+
 def evaluate(topology, constants, positions, box_length, pairs=None):
     """Evaluate the model on one configuration in double precision.
 

@@ -11,11 +11,13 @@ out, and a larger damping bounds the step along the softest directions by |g| / 
 its mean removed per axis (the total force is zero analytically; its rounding would
 otherwise drive the translation zero modes through 1 / mu). The step is capped at
 ``max_step`` per monomer and backtracked (halving): on the energy (Armijo) while the
-predicted decrease g . p stands well above the energy's rounding noise, and below that
-on |F|, |F(x + t p)|^2 <= (1 - 1e-4 t) |F(x)|^2 with the energy not rising beyond its
-noise. Energies alone cannot steer the last decades (their differences fall below
-rounding at |F| ~ 1e-4, which is why OpenMM's L-BFGS stalls), but a positive definite
-Newton direction makes |F| a valid merit function there.
+predicted decrease g . p stands well above the rounding of the energy change, and below
+that on |F|, |F(x + t p)|^2 <= (1 - 1e-4 t) |F(x)|^2 with the energy not rising beyond
+that rounding. The change is summed term by term
+(:func:`openmm_rings.reference.change_along`): differences of two totals fall below
+rounding at |F| ~ 1e-5 (which is why OpenMM's L-BFGS stalls), the term-by-term change
+steers to |F| < 1e-7; where even it cannot, a positive definite Newton direction makes |F|
+a valid merit function.
 
 Right after an affine step, compressed rings sit on negative curvature (their
 buckling modes): a state that needs more damping than ``max_shift``, or that does not
@@ -28,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from openmm_rings import reference
 from openmm_rings.errors import BondBrokenError
 from openmm_rings.geometry import wrap
 from openmm_rings.minimize.factor import SymmetricFactor
@@ -172,28 +175,31 @@ class NewtonPolish:
 
     def _line_search(self, x, ev, p, slope, box_length):
         """Backtrack along p from x: Armijo on the energy where its predicted change
-        (``slope`` = g . p < 0) stands well above rounding, else on |F|^2.
+        (``slope`` = g . p < 0) stands well above the rounding of the energy change
+        (summed term by term, :func:`openmm_rings.reference.change_along`), else on |F|^2.
 
         Returns ``((positions, evaluation) or None, t, evaluations)``.
         """
         asm = self.assembly
         t = min(1.0, self.max_step / np.sqrt(np.max(np.sum(p * p, axis=1))))
-        noise = 1e-13 * (abs(ev.energy) + asm.n_monomers)
-        on_energy = -slope > 100.0 * noise
+        g_p = np.sum(np.abs(ev.forces[:, :2] * p))
         for tried in range(1, 21):
             y = x.copy()
             y[:, :2] += t * p
+            moved = y[:, :2] - x[:, :2]
             y = wrap(y, box_length)
             try:
                 trial = asm.evaluate(y, box_length)
+                change, scale = reference.change_along(asm.topology, asm.constants, x, moved,
+                                                       box_length)
             except BondBrokenError:
                 trial = None
             if trial is not None:
-                if on_energy:
-                    ok = trial.energy <= ev.energy + 1e-4 * t * slope
+                noise = 2e-15 * (scale + t * g_p)
+                if -t * slope > 100.0 * noise:
+                    ok = change <= 1e-4 * t * slope
                 else:
-                    ok = (trial.fnorm**2 <= (1 - 1e-4 * t) * ev.fnorm**2
-                          and trial.energy <= ev.energy + noise)
+                    ok = trial.fnorm**2 <= (1 - 1e-4 * t) * ev.fnorm**2 and change <= noise
                 if ok:
                     return (y, trial), t, tried
             t *= 0.5

@@ -15,11 +15,14 @@ the predicted energy change, rho = dU / (g . p + p . H p / 2) > 1e-3, and mu fol
 Nielsen's rule (mu x max(1/10, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, 16,
 16, ... after rejected ones; Nielsen's floor is 1/3): a trust region in the metric of
 H + mu s I. Contacts entering and leaving the WCA cutoff, where H jumps, are what the
-rejections catch. Where the predicted energy change falls below 10x the energy's
-rounding, the same ratio is taken of |g|^2 against the model's |g + H p|^2, the energy not
-allowed to rise beyond rounding (energies alone cannot steer the last decades, which is
-why OpenMM's L-BFGS stalls; with H + mu s I positive definite, |g| is a valid merit
-function there).
+rejections catch. The actual change dU is summed term by term from the changes of the
+terms' separations (:meth:`.verlet_model.VerletModel.energy_change`), never as the
+difference of two totals: a total of 10^4 monomers rounds at ~1e-10, and differences of
+totals stop steering at |F| ~ 1e-5 (which is why OpenMM's L-BFGS stalls), while the
+term-by-term change is accurate to ~1e-16 of the terms' own changes and steers to
+|F| < 1e-7. Only where even the predicted change falls below 10x that rounding is the
+ratio taken of |g|^2 against the model's |g + H p|^2, the energy not allowed to rise
+(with H + mu s I positive definite, |g| is a valid merit function there).
 
 Each step costs one Hessian, one or more numeric refactorizations on a pattern fixed per
 Verlet build (:class:`.verlet_model.VerletModel`, :class:`.factor.PatternFactor`) and one
@@ -74,13 +77,17 @@ class TrustRegionNewton:
     1/30 and 1/100 were not better on all of them."""
 
     energy_rounding = 2e-15
-    """Relative rounding error assumed for a float64 energy sum (:func:`_accept`): every
-    term is positive, so numpy's pairwise sum of M terms errs by at most about log2(M) x
-    1.1e-16 of the total (1.5e-15 at M = 1e4; measured differences resolve to one ulp,
-    7e-12 at U = 5e4), and the energy decides a step where its predicted change exceeds
-    10 x this (1e-9 at U = 5e4). Near jamming, steps that lower the energy by 1e-9 to 1e-6
-    while |F| rises (a ring sliding along a flat valley) are the way to the minimum: a
-    threshold 50x higher rejected them and stalled at |F| ~ 3e-5."""
+    """Relative rounding error assumed for a float64 sum of M terms (:func:`_accept`):
+    numpy's pairwise sum errs by at most about log2(M) x 1.1e-16 of the sum of the terms'
+    magnitudes (1.5e-15 at M = 1e4). Applied to the term-by-term energy change and to the
+    predicted change g . p + p . H p / 2 (the sums of |dU_term|, |g_i p_i| and
+    |p_i (H p)_i| / 2), the energy decides a step where its predicted change exceeds 10 x
+    this. On the first touching step after the 100-ring run's checkpoint (step 32) the
+    difference of totals (rounding 2e-15 of U ~ 2e5) left the energy at |F| ~ 1e-5, and
+    the |g| steps stalled at |F| = 2.5e-6 after 5,146 solves (FIRE then took 43,413
+    iterations); the term-by-term change converged in 4,058 solves
+    (benchmarks/RESULTS.md). Near jamming, steps that lower the energy while |F| rises (a
+    ring sliding along a flat valley) are the way to the minimum."""
 
     def __init__(self, assembly, max_solves=20000, shift=1e-4, max_shift=1e6, max_step=0.3,
                  skin=0.5):
@@ -113,7 +120,6 @@ class TrustRegionNewton:
         x, ev = positions, evaluation
         solves = evaluations = 0
         mu, nu = self.shift, 2.0
-        noise_floor = self.energy_rounding * asm.n_monomers
         upper = None
         reason = CONVERGED
         while ev.fnorm >= ftol:
@@ -144,10 +150,11 @@ class TrustRegionNewton:
             change = (vector_dot(g, p) + 0.5 * vector_dot(p, hp), gg - np.sum((g + hp) ** 2))
             trial = self._trial(x, step, box_length)
             evaluations += 1
-            noise = noise_floor + self.energy_rounding * abs(ev.energy)
+            noise = 0.0 if trial is None else self.energy_rounding * (
+                trial[3] + np.sum(np.abs(g * p)) + 0.5 * np.sum(np.abs(p * hp)))
             accepted, rho = _accept(ev, gg, trial, change, noise)
             if accepted:
-                x, ev = trial
+                x, ev = trial[:2]
                 upper = None
                 mu = max(mu * max(self.fastest_decrease, 1.0 - (2.0 * rho - 1.0) ** 3), 1e-12)
                 nu = 2.0
@@ -160,14 +167,18 @@ class TrustRegionNewton:
         return PolishOutcome(x, ev, reason, solves, evaluations + 1)
 
     def _trial(self, x, step, box_length):
-        """(positions, evaluation) of x + step, or None where a bond broke."""
+        """(positions, evaluation, energy change, its scale) of x + step, or None where a
+        bond broke; the change is the model's term by term
+        (:meth:`.verlet_model.VerletModel.energy_change`)."""
         y = x.copy()
         y[:, :2] += step
+        moved = y[:, :2] - x[:, :2]  # the step as stored, exactly
         y = wrap(y, box_length)
         try:
-            return y, self.model.evaluate(y, box_length)
+            new = self.model.evaluate(y, box_length)
         except BondBrokenError:
             return None
+        return (y, new, *self.model.energy_change(x, moved, box_length))
 
 
 def _accept(ev, gg, trial, change, noise):
@@ -175,17 +186,19 @@ def _accept(ev, gg, trial, change, noise):
     its predicted change stands well above rounding, else of |g|^2 (the energy not rising
     beyond rounding).
 
-    ``change`` is (predicted energy change g . p + p . H p / 2 < 0, predicted decrease of
-    |g|^2, |g|^2 - |g + H p|^2); ``gg`` is |g|^2 of the gradient g (mean removed).
+    ``trial`` is :meth:`TrustRegionNewton._trial`'s; ``change`` is (predicted energy
+    change g . p + p . H p / 2 < 0, predicted decrease of |g|^2, |g|^2 - |g + H p|^2);
+    ``gg`` is |g|^2 of the gradient g (mean removed); ``noise`` the rounding of the
+    energy changes.
     """
     if trial is None:
         return False, -1.0
-    new = trial[1]
+    new, actual = trial[1], trial[2]
     predicted, decrease = change
     if -predicted > 10.0 * noise:
-        rho = (new.energy - ev.energy) / predicted
+        rho = actual / predicted
         return rho > 1e-3, rho
     f = new.forces[:, :2]
-    actual = gg - np.sum((f - f.mean(axis=0)) ** 2)
-    rho = actual / decrease if decrease > 0 else -1.0
-    return bool(rho > 1e-3 and new.energy <= ev.energy + noise), rho
+    fall = gg - np.sum((f - f.mean(axis=0)) ** 2)
+    rho = fall / decrease if decrease > 0 else -1.0
+    return bool(rho > 1e-3 and actual <= noise), rho

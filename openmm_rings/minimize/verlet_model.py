@@ -55,6 +55,7 @@ class VerletModel:
         self._origin = None
         self._box_length = None
         self._last = None
+        self._anchor = None
 
     def evaluate(self, positions, box_length):
         """:class:`openmm_rings.reference.Evaluation` of ``positions`` (N, 3), wrapped."""
@@ -69,10 +70,41 @@ class VerletModel:
         scipy.sparse.csc_matrix, shape (2N, 2N)
             Same ``indices`` and ``indptr`` for every call between two builds.
         """
-        _, _, blocks = block_contributions(*self._terms(positions, box_length))
+        terms = self._terms(positions, box_length)
+        self._anchor = self._last
+        _, _, blocks = block_contributions(*terms)
         data = np.bincount(self._slots, blocks.reshape(-1)[self._kept], len(self._indices))
         n = 2 * self.assembly.n_monomers
         return sp.csc_matrix((data, self._indices, self._indptr), shape=(n, n))
+
+    def energy_change(self, positions, step, box_length):
+        """U(positions + step) - U(positions), term by term
+        (:func:`openmm_rings.reference.energy_change`), to the state evaluated last.
+
+        Parameters
+        ----------
+        positions : ndarray, shape (N, 3)
+            The start x, best the state of the last :meth:`upper_hessian` (whose terms
+            are kept).
+        step : ndarray, shape (N, 2)
+            The last evaluated state's unwrapped coordinates minus x, as floats.
+        box_length : float
+
+        Returns
+        -------
+        change, scale : float
+        """
+        asm = self.assembly
+        anchor = self._anchor
+        if (anchor is None or anchor[1] != box_length
+                or not np.array_equal(anchor[0], positions)):
+            return reference.change_along(asm.topology, asm.constants, positions, step,
+                                          box_length, self._pairs)
+        terms = anchor[2]
+        if terms[0].pairs is not self._pairs:  # the trial rebuilt the list: both lists
+            union = reference.union_pairs(asm.n_monomers, terms[0].pairs, self._pairs)
+            terms = reference.terms(asm.topology, asm.constants, positions, box_length, union)
+        return reference.energy_change(*terms, step, asm.constants)
 
     def diagonal_slots(self):
         """Indices of the diagonal entries in the data of :meth:`upper_hessian`, shape (2N,)."""

@@ -76,6 +76,27 @@ class AngleTerms:
         g_v = a[:, None] * self.u - (c / vv)[:, None] * self.v
         return -self.K[:, None] * g_u, -self.K[:, None] * g_v
 
+    def energy_change(self, du, dv):
+        """U(u + du, v + dv) - U(u, v) of each angle, shape (M,), accurate to rounding of
+        the change itself: with n = |u| |v|,
+        dc = d(u . v) / n1 - (u . v) dn / (n0 n1), dn = d(n^2) / (n0 + n1), every
+        difference formed from du and dv rather than from two cosines.
+
+        Parameters
+        ----------
+        du, dv : ndarray, shape (M, 2)
+            Changes of u = r_a - r_b and v = r_c - r_b.
+        """
+        u, v = self.u, self.v
+        uu, vv = row_dot(u, u), row_dot(v, v)
+        duu = 2.0 * row_dot(u, du) + row_dot(du, du)
+        dvv = 2.0 * row_dot(v, dv) + row_dot(dv, dv)
+        duv = row_dot(u, dv) + row_dot(du, v) + row_dot(du, dv)
+        n0 = np.sqrt(uu * vv)
+        n1 = np.sqrt((uu + duu) * (vv + dvv))
+        dn = (duu * vv + uu * dvv + duu * dvv) / (n0 + n1)
+        return self.K * (duv / n1 - row_dot(u, v) * dn / (n0 * n1))
+
     def virials(self):
         """(r_a - r_b) . F_a + (r_c - r_b) . F_c of each angle, shape (M,)."""
         f_a, f_c = self.forces()

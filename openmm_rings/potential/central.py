@@ -6,7 +6,10 @@ With d = r_i - r_j (minimum image) and phi', phi'' the derivatives in q,
     d^2 U / dd dd^T = 2 phi' I + 4 phi'' d d^T        (the 2 x 2 block h),
 
 and the 4 x 4 Hessian block over (r_i, r_j) is [[h, -h], [-h, h]]. A term module
-(:mod:`.wca`, :mod:`.fene`) provides ``phi(q, constants) -> (phi, phi', phi'')``.
+(:mod:`.wca`, :mod:`.fene`) provides ``phi(q, constants) -> (phi, phi', phi'')`` and
+``phi_change(q, dq, constants) -> phi(q + dq) - phi(q)``, the latter accurate to rounding
+of the change (differences of energies below the rounding of the total steer the last
+decades of a minimization: :func:`openmm_rings.reference.energy_change`).
 """
 
 from dataclasses import dataclass
@@ -43,6 +46,21 @@ class CentralTerms:
         """Evaluate ``term.phi`` on the pairs' separations ``d``, shape (M, 2)."""
         energy, dphi, d2phi = term.phi(row_dot(d, d), constants)
         return cls(pairs, d, energy, dphi, d2phi)
+
+    def energy_change(self, term, delta, constants):
+        """U(d + delta) - U(d) of each pair, shape (M,), accurate to rounding of the change
+        itself (``term.phi_change`` on q and dq = 2 d . delta + delta . delta).
+
+        Parameters
+        ----------
+        term : module
+            :mod:`.wca` or :mod:`.fene`, the term these were evaluated with.
+        delta : ndarray, shape (M, 2)
+            Changes of the separations d.
+        constants : openmm_rings.model.ModelConstants
+        """
+        dq = 2.0 * row_dot(self.d, delta) + row_dot(delta, delta)
+        return term.phi_change(row_dot(self.d, self.d), dq, constants)
 
     def forces_on_first(self):
         """F_i of each pair, shape (M, 2) (F_j = -F_i)."""

@@ -51,3 +51,21 @@ def phi(q, constants):
     dphi = k / (constants.sigma**2 * (1.0 - x))
     d2phi = k / (constants.sigma**2 * r_max2 * (1.0 - x) ** 2)
     return energy, dphi, d2phi
+
+
+def phi_change(q, dq, constants):
+    """phi(q + dq) - phi(q) = -eps k_F R_F^2 ln[1 - dq / ((R_F sigma)^2 - q)], accurate to
+    rounding of the change itself.
+
+    Parameters
+    ----------
+    q, dq : ndarray, shape (M,)
+        Squared bond lengths (below (R_F sigma)^2 before and after) and their changes.
+    constants : openmm_rings.model.ModelConstants
+
+    Returns
+    -------
+    ndarray, shape (M,)
+    """
+    k = constants.epsilon * constants.fene_k
+    return -k * constants.fene_r_max**2 * np.log1p(-dq / (constants.bond_r_max**2 - q))

@@ -48,3 +48,31 @@ def phi(q, constants):
     dphi = np.where(inside, -4.0 * eps * (6.0 * s * s - 3.0 * s) / q, 0.0)
     d2phi = np.where(inside, 4.0 * eps * (42.0 * s * s - 12.0 * s) / (q * q), 0.0)
     return energy, dphi, d2phi
+
+
+def phi_change(q, dq, constants):
+    """phi(q + dq) - phi(q), accurate to rounding of the change itself.
+
+    Inside the cutoff phi = eps (2 s - 1)^2, so that the change of two states inside is
+    4 eps (s1 - s0)(s0 + s1 - 1) with s1 - s0 = -sigma^6 dq (q0^2 + q0 q1 + q1^2) /
+    (q0 q1)^3: no difference of two energies of order eps is ever formed.
+
+    Parameters
+    ----------
+    q, dq : ndarray, shape (M,)
+        Squared distances and their changes.
+    constants : openmm_rings.model.ModelConstants
+
+    Returns
+    -------
+    ndarray, shape (M,)
+    """
+    eps, sig2 = constants.epsilon, constants.sigma**2
+    q1 = q + dq
+    cut2 = constants.wca_cutoff**2
+    s0, s1 = (sig2 / q) ** 3, (sig2 / q1) ** 3
+    ds = -sig2**3 * dq * (q * q + q * q1 + q1 * q1) / (q * q1) ** 3
+    both = 4.0 * eps * ds * (s0 + s1 - 1.0)
+    u0 = np.where(q < cut2, eps * (2.0 * s0 - 1.0) ** 2, 0.0)
+    u1 = np.where(q1 < cut2, eps * (2.0 * s1 - 1.0) ** 2, 0.0)
+    return np.where((q < cut2) & (q1 < cut2), both, u1 - u0)

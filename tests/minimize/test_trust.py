@@ -140,3 +140,27 @@ def test_vector_dot_is_the_exactly_rounded_product_to_a_few_ulps():
     scale = math.fsum(np.abs(a * b))
     assert abs(vector_dot(a, b) - exact) < 1e-14 * scale
     assert vector_dot(a, a) == pytest.approx(math.fsum(a * a), rel=1e-14)
+
+
+def test_verlet_model_change_across_a_rebuild(overlapping):
+    """VerletModel.energy_change from the state of its last Hessian to a trial that rebuilt
+    the list (the union of both lists), and from a state it never saw (its own pair
+    search): the difference of the evaluator's totals."""
+    assembly, positions, length = overlapping
+    x = wrap(positions, length)
+    model = VerletModel(assembly, skin=0.4)
+    model.upper_hessian(x, length)
+    rng = np.random.default_rng(4)
+    y = x.copy()
+    y[:, :2] += rng.normal(scale=0.3, size=(assembly.ring_index.max() + 1, 2))[
+        assembly.ring_index]
+    moved = y[:, :2] - x[:, :2]
+    y = wrap(y, length)
+    model.evaluate(y, length)
+    assert model.builds == 2
+    expected = assembly.evaluate(y, length).energy - assembly.evaluate(x, length).energy
+    change, _ = model.energy_change(x, moved, length)
+    assert change == pytest.approx(expected, rel=1e-10)
+    fresh = VerletModel(assembly, skin=0.4)
+    fresh.evaluate(y, length)
+    assert fresh.energy_change(x, moved, length)[0] == pytest.approx(expected, rel=1e-10)
