@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from openmm_rings.errors import BondBrokenError
-from openmm_rings.geometry import minimum_image, row_dot, wrap
+from openmm_rings.geometry import minimum_image, row_dot, rows, wrap
 from openmm_rings.potential import CentralTerms, bending, fene, wca
 
 
@@ -77,7 +77,7 @@ def pair_terms(positions, box_length, constants):
     pairs = tree.query_pairs(constants.wca_cutoff, output_type="ndarray")
     if len(pairs) == 0:
         pairs = np.zeros((0, 2), dtype=np.int64)
-    d = minimum_image(positions[pairs[:, 0]] - positions[pairs[:, 1]], box_length)
+    d = minimum_image(rows(positions, pairs[:, 0]) - rows(positions, pairs[:, 1]), box_length)
     return pairs, d
 
 
@@ -118,18 +118,19 @@ def terms(topology, constants, positions, box_length, pairs=None):
     if pairs is None:
         pairs, d = pair_terms(xy, box_length, constants)
     else:
-        d = minimum_image(xy[pairs[:, 0]] - xy[pairs[:, 1]], box_length)
+        d = minimum_image(rows(xy, pairs[:, 0]) - rows(xy, pairs[:, 1]), box_length)
     pair = CentralTerms.evaluate(wca, pairs, d, constants)
     bonds = topology.bonds
-    d = minimum_image(xy[bonds[:, 0]] - xy[bonds[:, 1]], box_length)
+    d = minimum_image(rows(xy, bonds[:, 0]) - rows(xy, bonds[:, 1]), box_length)
     r = np.sqrt(row_dot(d, d))
     broken = r >= constants.bond_r_max
     if broken.any():
         raise BondBrokenError(bonds[broken], r[broken], constants.bond_r_max)
     bond = CentralTerms.evaluate(fene, bonds, d, constants)
     a, b, c = topology.angles.T
-    angle = bending.AngleTerms(topology.angles, minimum_image(xy[a] - xy[b], box_length),
-                               minimum_image(xy[c] - xy[b], box_length), topology.angle_K)
+    at_b = rows(xy, b)
+    angle = bending.AngleTerms(topology.angles, minimum_image(rows(xy, a) - at_b, box_length),
+                               minimum_image(rows(xy, c) - at_b, box_length), topology.angle_K)
     return pair, bond, angle
 
 
@@ -162,10 +163,13 @@ def energy_change(pair, bond, angle, step, constants):
     """
     step = np.asarray(step, dtype=float)
     a, b, c = angle.angles.T
+    at_b = rows(step, b)
     changes = (
-        pair.energy_change(wca, step[pair.pairs[:, 0]] - step[pair.pairs[:, 1]], constants),
-        bond.energy_change(fene, step[bond.pairs[:, 0]] - step[bond.pairs[:, 1]], constants),
-        angle.energy_change(step[a] - step[b], step[c] - step[b]),
+        pair.energy_change(wca, rows(step, pair.pairs[:, 0]) - rows(step, pair.pairs[:, 1]),
+                           constants),
+        bond.energy_change(fene, rows(step, bond.pairs[:, 0]) - rows(step, bond.pairs[:, 1]),
+                           constants),
+        angle.energy_change(rows(step, a) - at_b, rows(step, c) - at_b),
     )
     return (float(sum(np.sum(x) for x in changes)),
             float(sum(np.sum(np.abs(x)) for x in changes)))

@@ -53,9 +53,10 @@ def phi(q, constants):
 def phi_change(q, dq, constants):
     """phi(q + dq) - phi(q), accurate to rounding of the change itself.
 
-    Inside the cutoff phi = eps (2 s - 1)^2, so that the change of two states inside is
-    4 eps (s1 - s0)(s0 + s1 - 1) with s1 - s0 = -sigma^6 dq (q0^2 + q0 q1 + q1^2) /
-    (q0 q1)^3: no difference of two energies of order eps is ever formed.
+    Inside the cutoff phi = eps w^2 with w = 2 s - 1 (zero at the cutoff), so the change
+    is eps (w1 - w0)(w1 + w0); for two states inside, w1 - w0 = 2 (s1 - s0) with
+    s1 - s0 = -sigma^6 dq (q0^2 + q0 q1 + q1^2) / (q0 q1)^3: no difference of two
+    energies of order eps is ever formed.
 
     Parameters
     ----------
@@ -67,12 +68,14 @@ def phi_change(q, dq, constants):
     -------
     ndarray, shape (M,)
     """
-    eps, sig2 = constants.epsilon, constants.sigma**2
+    sig2 = constants.sigma**2
     q1 = q + dq
     cut2 = constants.wca_cutoff**2
-    s0, s1 = (sig2 / q) ** 3, (sig2 / q1) ** 3
-    ds = -sig2**3 * dq * (q * q + q * q1 + q1 * q1) / (q * q1) ** 3
-    both = 4.0 * eps * ds * (s0 + s1 - 1.0)
-    u0 = np.where(q < cut2, eps * (2.0 * s0 - 1.0) ** 2, 0.0)
-    u1 = np.where(q1 < cut2, eps * (2.0 * s1 - 1.0) ** 2, 0.0)
-    return np.where((q < cut2) & (q1 < cut2), both, u1 - u0)
+    in0, in1 = q < cut2, q1 < cut2
+    t0, t1 = sig2 / q, sig2 / q1
+    w0 = np.where(in0, 2.0 * t0 * t0 * t0 - 1.0, 0.0)
+    w1 = np.where(in1, 2.0 * t1 * t1 * t1 - 1.0, 0.0)
+    p = q * q1
+    dw = -2.0 * sig2**3 * dq * (q * q + p + q1 * q1) / (p * p * p)
+    dw = np.where(in0 & in1, dw, w1 - w0)
+    return constants.epsilon * dw * (w0 + w1)
