@@ -164,3 +164,23 @@ def test_verlet_model_change_across_a_rebuild(overlapping):
     fresh = VerletModel(assembly, skin=0.4)
     fresh.evaluate(y, length)
     assert fresh.energy_change(x, moved, length)[0] == pytest.approx(expected, rel=1e-10)
+
+
+def test_steps_are_judged_on_the_term_by_term_change_not_on_totals():
+    """A trial whose float64 total rose by rounding (1e-11 at U = 1e5) while the
+    term-by-term change is the predicted -1e-12 is accepted on the energy (rho = 1); one
+    whose totals fell while its change is a rise is rejected."""
+    from types import SimpleNamespace
+
+    from openmm_rings.minimize.trust import _accept
+
+    forces = np.zeros((4, 3))
+    ev = SimpleNamespace(energy=1e5, forces=forces)
+    change = (-1e-12, 1e-20)  # predicted energy change, predicted fall of |g|^2
+    noise = 1e-18  # the rounding of the changes
+    rose = SimpleNamespace(energy=1e5 + 1e-11, forces=forces)
+    accepted, rho = _accept(ev, 0.0, (None, rose, -1e-12, 1e-6), change, noise)
+    assert accepted and rho == pytest.approx(1.0)
+    fell = SimpleNamespace(energy=1e5 - 1e-11, forces=forces)
+    accepted, rho = _accept(ev, 0.0, (None, fell, 5e-13, 1e-6), change, noise)
+    assert not accepted and rho == pytest.approx(-0.5)
