@@ -86,8 +86,8 @@ class TrustRegionNewton:
     difference of totals (rounding 2e-15 of U ~ 2e5) left the energy at |F| ~ 1e-5, and
     the |g| steps stalled at |F| = 2.5e-6 after 5,146 solves (FIRE then took 43,413
     iterations); the term-by-term change converged in 4,058-4,301 solves (two forms of
-    its WCA rounding; benchmarks/RESULTS.md). Near jamming, steps that lower the energy while |F| rises (a
-    ring sliding along a flat valley) are the way to the minimum."""
+    its WCA rounding; benchmarks/RESULTS.md). Near jamming, steps that lower the energy
+    while |F| rises (a ring sliding along a flat valley) are the way to the minimum."""
 
     def __init__(self, assembly, max_solves=20000, shift=1e-4, max_shift=1e6, max_step=0.3,
                  skin=0.5):

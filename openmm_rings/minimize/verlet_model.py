@@ -73,7 +73,8 @@ class VerletModel:
         terms = self._terms(positions, box_length)
         self._anchor = self._last
         _, _, blocks = block_contributions(*terms)
-        data = np.bincount(self._slots, blocks.reshape(-1)[self._kept], len(self._indices))
+        data = np.bincount(self._slots, np.take(blocks.reshape(-1), self._kept),
+                           len(self._indices))
         n = 2 * self.assembly.n_monomers
         return sp.csc_matrix((data, self._indices, self._indptr), shape=(n, n))
 
