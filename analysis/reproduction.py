@@ -10,6 +10,13 @@ compared where both ran). Missing runs give empty rows.
 
     python analysis/reproduction.py runs/reduced --out docs/reproduction
 
+With ``--seeds SWEEP ...`` every run of those sweep directories adds its first
+compression's Z_J (all rings, and without rattlers where it kept a frame at rho_J) as a
+row of its own, with its size and seed: one row per system and seed. A sweep run (a run
+directory: it holds its topology) is analyzed (no figures) into ``--out/SWEEP/RUN`` with
+its small files; a folder of such copies (``docs/reproduction/jamming_seeds``) is read as
+it is.
+
 With ``--keep``, runs analyzed into --out before and not under RUNS stay in the tables
 (from their copies there); a figure that needs such a run is not redrawn, and its line
 in ``commands.txt`` is kept. ``--only RUN ...`` analyzes just those runs of RUNS and keeps
@@ -28,7 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
-from openmm_rings.io.layout import FORK_FILE, OBSERVABLES_FILE
+from openmm_rings.io.layout import FORK_FILE, OBSERVABLES_FILE, STATUS_FILE, TOPOLOGY_FILE
+from openmm_rings.protocol.prepare import build_assembly, load_protocol
 from openmm_rings.results import TABLES as REGISTRY
 from openmm_rings.results import RunDirectory
 from openmm_rings.results.run_analysis import analyze
@@ -131,10 +139,10 @@ def _number(text):
         return text
 
 
-def analyze_run(path, out):
+def analyze_run(path, out, figures=True):
     """Analyze one run into ``out`` and copy its small files there; the run's facts."""
     out.mkdir(parents=True, exist_ok=True)
-    analyze(path, out=out)
+    analyze(path, out=out, figures=figures)
     for name in COPIED:
         shutil.copy2(path / name, out / name)
     for name in COPIED_IF_PRESENT:
@@ -217,9 +225,65 @@ def _missing(value):
     return isinstance(value, float) and math.isnan(value)
 
 
-def write_numbers(found, facts, out, memory=()):
+def seed_runs(folders, out, analyze_runs=True):
+    """Facts and first-compression rows of every run in the sweep directories ``folders``.
+
+    Returns
+    -------
+    facts : dict
+        ``"SWEEP/RUN"`` -> the run's facts (as :func:`analyze_run`'s).
+    rows : list of dict
+        Rows of ``numbers.csv``: "Z_J, first compression" of each run, and "Z_J without
+        rattlers, first compression" where its first jamming has a frame.
+    """
+    facts, rows = {}, []
+    for folder in folders:
+        runs = sorted(p for p in folder.iterdir() if (p / OBSERVABLES_FILE).is_file())
+        for path in runs:
+            name, copy = f"{folder.name}/{path.name}", out / folder.name / path.name
+            if analyze_runs and (path / TOPOLOGY_FILE).is_file():  # a run, not a copy
+                print(f"analyzing {path}", flush=True)
+                analyze_run(path, copy, figures=False)
+            facts[name] = fact = _facts_of_copy(copy)
+            first = [r for r in read_csv(copy / "jamming.csv") if r["leg"] == 0][:1]
+            if not first:
+                continue
+            values = [("Z_J, first compression", first[0]["Z"])]
+            if first[0]["frame"] >= 0:
+                values.append(("Z_J without rattlers, first compression", first[0]["Z_2"]))
+            for quantity, value in values:
+                rows.append({
+                    "quantity": quantity, "system": fact["system"],
+                    "paper": PAPER.get((quantity, fact["system"]), ""), "ours": value,
+                    "run": name, "size": _size(fact), "seed": fact["seed"]})
+    return facts, rows
+
+
+def _facts_of_copy(copy):
+    """A run's facts from its copied protocol, status and observables."""
+    protocol = load_protocol(copy / "protocol.yaml")
+    observables = read_csv(copy / OBSERVABLES_FILE)
+    status = json.loads((copy / STATUS_FILE).read_text())
+    return {
+        "system": protocol["system"]["parameter_set"],
+        "n_rings": protocol["system"]["n_rings"],
+        "monomers": build_assembly(protocol).n_monomers,
+        "seed": protocol["system"]["seed"],
+        "steps": int(observables[-1]["step"]) if observables else 0,
+        "unconverged": sum(r["converged"] != "True" for r in observables),
+        "wall_s": float(sum(r["wall_s"] for r in observables)),
+        "status": status,
+    }
+
+
+def _size(fact):
+    return f"{fact['n_rings']} rings, {fact['monomers']} monomers"
+
+
+def write_numbers(found, facts, out, memory=(), seeds=()):
     """``numbers.csv`` and ``numbers.md``: every paper quantity and every one we measured,
-    then the runs, then the ``memory`` rows (:func:`memory_rows`) if any."""
+    then the ``seeds`` rows (:func:`seed_runs`), then the runs, then the ``memory`` rows
+    (:func:`memory_rows`) if any."""
     keys = [(q, s) for q in QUANTITIES for s in SYSTEMS if (q, s) in PAPER or (q, s) in found]
     rows = []
     for quantity, system in keys:
@@ -229,9 +293,10 @@ def write_numbers(found, facts, out, memory=()):
             "quantity": quantity, "system": system,
             "paper": PAPER.get((quantity, system), ""),
             "ours": value, "run": run,
-            "size": f"{fact['n_rings']} rings, {fact['monomers']} monomers" if fact else "",
+            "size": _size(fact) if fact else "",
             "seed": fact.get("seed", ""),
         })
+    rows += seeds
     with open(out / "numbers.csv", "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -352,6 +417,9 @@ def main(argv=None):
                    help="reuse the tables already under --out")
     p.add_argument("--keep", action="store_true",
                    help="keep the runs analyzed into --out before that RUNS does not hold")
+    p.add_argument("--seeds", nargs="+", type=Path, default=[], metavar="SWEEP",
+                   help="sweep directories (or folders of their copies under --out) whose "
+                        "runs each add a Z_J row with their size and seed")
     p.add_argument("--only", nargs="+", metavar="RUN",
                    help="analyze only these runs of RUNS and keep every other one from its "
                         "copy in --out, as --keep does (a figure that needs a kept run is "
@@ -380,7 +448,9 @@ def main(argv=None):
         tables[path.name] = _tables(out)
     found = numbers(tables, facts)
     args.out.mkdir(parents=True, exist_ok=True)
-    write_numbers(found, facts, args.out, memory_rows(tables))
+    seed_facts, seeds = seed_runs(args.seeds, args.out, not args.skip_analysis)
+    facts.update(seed_facts)
+    write_numbers(found, facts, args.out, memory_rows(tables), seeds)
     (args.out / "facts.json").write_text(json.dumps(facts, indent=1, default=str))
     if not args.skip_analysis:
         commands = _old_commands(args.out) if kept else {}
@@ -400,7 +470,8 @@ def _kept_runs(analyzed, out):
     path = out / "facts.json"
     earlier = json.loads(path.read_text()) if path.is_file() else {}
     names = {run.name for run in analyzed}
-    return sorted(name for name in earlier if (out / name).is_dir() and name not in names)
+    return sorted(name for name in earlier  # "SWEEP/RUN": a --seeds run, not a kept run
+                  if "/" not in name and (out / name).is_dir() and name not in names)
 
 
 def _facts_from_copy(out):

@@ -195,3 +195,36 @@ def test_only_leaves_a_figure_of_an_unnamed_run_without_a_copy(report, cyclic_ru
     assert not (out / "fig3.png").exists()
     assert "fig3_cycles_K30" not in json.loads((out / "facts.json").read_text())
     assert (out / "fig2.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_seeds_add_one_z_j_row_per_run_with_its_size_and_seed(report, cyclic_run, synthetic,
+                                                              tmp_path, monkeypatch):
+    """--seeds SWEEP: each run of the sweep is analyzed into --out/SWEEP/RUN and adds its
+    first compression's Z_J as a row of its own; a second call reads the copies as they
+    are (no run directories needed) and gives the same rows."""
+    out = tmp_path / "report"
+    shutil.copytree(report, out)
+    sweep = runs_folder(tmp_path / "sweep", cyclic_run, "seed-1_system-M0", "seed-2_system-M0")
+    (tmp_path / "none").mkdir()
+    run_script(monkeypatch, tmp_path / "none", "--out", out, "--keep", "--seeds", sweep)
+
+    def seed_rows():
+        with open(out / "numbers.csv") as handle:
+            return [r for r in csv.DictReader(handle) if r["run"].startswith("sweep/")]
+
+    rows = seed_rows()
+    assert [r["run"] for r in rows] == ["sweep/seed-1_system-M0", "sweep/seed-2_system-M0"]
+    for r in rows:
+        assert r["quantity"] == "Z_J, first compression" and r["system"] == "M0"
+        assert float(r["ours"]) == pytest.approx(3.4, abs=1e-12)
+        assert float(r["paper"]) == 3.334 and r["seed"] == "1"
+        n = synthetic.N_RINGS
+        assert r["size"] == f"{n} rings, {synthetic.N_MONOMERS} monomers"
+    facts = json.loads((out / "facts.json").read_text())
+    assert facts["sweep/seed-2_system-M0"]["n_rings"] == synthetic.N_RINGS
+    assert "fig2_cycles_M0" in facts  # the kept run is still there
+    copies = tmp_path / "copies" / "sweep"
+    shutil.copytree(out / "sweep", copies)
+    run_script(monkeypatch, tmp_path / "none", "--out", out, "--keep", "--skip-analysis",
+               "--seeds", copies)
+    assert seed_rows() == rows
