@@ -148,11 +148,10 @@ class TrustRegionNewton:
             hp = upper @ p + upper.T @ p - upper.data[diagonal] * p  # H p
             gg = vector_dot(g, g)
             change = (vector_dot(g, p) + 0.5 * vector_dot(p, hp), gg - np.sum((g + hp) ** 2))
-            trial = self._trial(x, step, box_length)
+            size = np.sum(np.abs(g * p)) + 0.5 * np.sum(np.abs(p * hp))
+            trial = self._trial(x, step, box_length, change[0], size)
             evaluations += 1
-            noise = 0.0 if trial is None else self.energy_rounding * (
-                trial[3] + np.sum(np.abs(g * p)) + 0.5 * np.sum(np.abs(p * hp)))
-            accepted, rho = _accept(ev, gg, trial, change, noise)
+            accepted, rho = _accept(ev, gg, trial, change)
             if accepted:
                 x, ev = trial[:2]
                 upper = None
@@ -166,34 +165,52 @@ class TrustRegionNewton:
             reason = STALLED
         return PolishOutcome(x, ev, reason, solves, evaluations + 1)
 
-    def _trial(self, x, step, box_length):
-        """(positions, evaluation, energy change, its scale) of x + step, or None where a
-        bond broke; the change is the model's term by term
-        (:meth:`.verlet_model.VerletModel.energy_change`)."""
+    def _trial(self, x, step, box_length, predicted, size):
+        """(positions, evaluation, energy change, its rounding) of x + step, or None where
+        a bond broke or where the energy alone rejects it.
+
+        The change is the model's term by term
+        (:meth:`.verlet_model.VerletModel.energy_change`), its rounding
+        :attr:`energy_rounding` x (the sum of |dU_term| + ``size``, the predicted
+        change's own sum of magnitudes). Where the list covers x + step the change comes
+        first, from x's terms: a step that the energy rejects (:func:`_accept`; a third to
+        a half of them on touching steps) is never evaluated, and nothing else differs.
+        """
+        model = self.model
         y = x.copy()
         y[:, :2] += step
         moved = y[:, :2] - x[:, :2]  # the step as stored, exactly
         y = wrap(y, box_length)
+        covered = model.covers(y, box_length)
+        if covered:
+            with np.errstate(invalid="ignore", divide="ignore"):  # a bond past R_F: NaN
+                actual, scale = model.energy_change(x, moved, box_length)
+            noise = self.energy_rounding * (scale + size)
+            if -predicted > 10.0 * noise and not actual / predicted > 1e-3:
+                return None
         try:
-            new = self.model.evaluate(y, box_length)
+            new = model.evaluate(y, box_length)
         except BondBrokenError:
             return None
-        return (y, new, *self.model.energy_change(x, moved, box_length))
+        if not covered:
+            actual, scale = model.energy_change(x, moved, box_length)
+            noise = self.energy_rounding * (scale + size)
+        return y, new, actual, noise
 
 
-def _accept(ev, gg, trial, change, noise):
+def _accept(ev, gg, trial, change):
     """(accepted, rho): the ratio of the actual to the model's change, of the energy where
     its predicted change stands well above rounding, else of |g|^2 (the energy not rising
     beyond rounding).
 
-    ``trial`` is :meth:`TrustRegionNewton._trial`'s; ``change`` is (predicted energy
-    change g . p + p . H p / 2 < 0, predicted decrease of |g|^2, |g|^2 - |g + H p|^2);
-    ``gg`` is |g|^2 of the gradient g (mean removed); ``noise`` the rounding of the
-    energy changes.
+    ``trial`` is :meth:`TrustRegionNewton._trial`'s (positions, evaluation, energy change,
+    its rounding); ``change`` is (predicted energy change g . p + p . H p / 2 < 0,
+    predicted decrease of |g|^2, |g|^2 - |g + H p|^2); ``gg`` is |g|^2 of the gradient g
+    (mean removed).
     """
     if trial is None:
         return False, -1.0
-    new, actual = trial[1], trial[2]
+    new, actual, noise = trial[1], trial[2], trial[3]
     predicted, decrease = change
     if -predicted > 10.0 * noise:
         rho = actual / predicted

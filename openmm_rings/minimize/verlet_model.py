@@ -80,7 +80,8 @@ class VerletModel:
 
     def energy_change(self, positions, step, box_length):
         """U(positions + step) - U(positions), term by term
-        (:func:`openmm_rings.reference.energy_change`), to the state evaluated last.
+        (:func:`openmm_rings.reference.energy_change`), to a state the current list
+        covers (the state evaluated last, or one :meth:`covers`).
 
         Parameters
         ----------
@@ -88,7 +89,7 @@ class VerletModel:
             The start x, best the state of the last :meth:`upper_hessian` (whose terms
             are kept).
         step : ndarray, shape (N, 2)
-            The last evaluated state's unwrapped coordinates minus x, as floats.
+            That state's unwrapped coordinates minus x, as floats.
         box_length : float
 
         Returns
@@ -126,13 +127,19 @@ class VerletModel:
         self._last = (np.array(positions, dtype=float), box_length, terms)
         return terms
 
+    def covers(self, positions, box_length):
+        """Whether the current list serves ``positions`` (N, 3): no monomer has moved
+        more than half the skin since the build, in a box of the same side."""
+        if self._origin is None or box_length != self._box_length:
+            return False
+        moved = minimum_image(np.asarray(positions, dtype=float)[:, :2] - self._origin,
+                              box_length)
+        return bool(np.max(row_dot(moved, moved)) < (0.5 * self.skin) ** 2)
+
     def _ensure(self, positions, box_length):
-        xy = np.asarray(positions, dtype=float)[:, :2]
-        if self._origin is not None and box_length == self._box_length:
-            moved = minimum_image(xy - self._origin, box_length)
-            if np.max(row_dot(moved, moved)) < (0.5 * self.skin) ** 2:
-                return
-        self._build(wrap(xy, box_length), float(box_length))
+        if not self.covers(positions, box_length):
+            xy = np.asarray(positions, dtype=float)[:, :2]
+            self._build(wrap(xy, box_length), float(box_length))
 
     def _build(self, xy, box_length):
         asm = self.assembly

@@ -179,8 +179,8 @@ def test_steps_are_judged_on_the_term_by_term_change_not_on_totals():
     change = (-1e-12, 1e-20)  # predicted energy change, predicted fall of |g|^2
     noise = 1e-18  # the rounding of the changes
     rose = SimpleNamespace(energy=1e5 + 1e-11, forces=forces)
-    accepted, rho = _accept(ev, 0.0, (None, rose, -1e-12, 1e-6), change, noise)
+    accepted, rho = _accept(ev, 0.0, (None, rose, -1e-12, noise), change)
     assert accepted and rho == pytest.approx(1.0)
     fell = SimpleNamespace(energy=1e5 - 1e-11, forces=forces)
-    accepted, rho = _accept(ev, 0.0, (None, fell, 5e-13, 1e-6), change, noise)
+    accepted, rho = _accept(ev, 0.0, (None, fell, 5e-13, noise), change)
     assert not accepted and rho == pytest.approx(-0.5)
