@@ -118,29 +118,32 @@ def test_pressure_is_tiny_before_jamming_and_rises_after(finished_run):
     "signum", [signal.SIGKILL, signal.SIGTERM, signal.SIGINT], ids=["SIGKILL", "SIGTERM", "SIGINT"]
 )
 def test_killed_run_resumes_to_identical_outputs(tiny_protocol, tmp_path, finished_run, signum):
-    out = tmp_path / "killed"
-    command = [
-        sys.executable,
-        "-m",
-        "openmm_rings.cli",
-        "run",
-        str(tiny_protocol),
-        "--out",
-        str(out),
-    ]
-    process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
-    table = out / "observables.csv"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        # Past the first checkpoint (step 4), with most of the 53 steps still to go: a
-        # tiny step takes milliseconds, so waiting for many rows races the run's end.
-        if table.exists() and table.read_text().count("\n") > 6:
+    for attempt in range(5):  # on a loaded machine the run may end before the signal lands
+        out = tmp_path / f"killed{attempt}"
+        command = [
+            sys.executable,
+            "-m",
+            "openmm_rings.cli",
+            "run",
+            str(tiny_protocol),
+            "--out",
+            str(out),
+        ]
+        process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+        table = out / "observables.csv"
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            # Past the first checkpoint (step 4), with most of the 53 steps still to go: a
+            # tiny step takes milliseconds, so waiting for many rows races the run's end.
+            if table.exists() and table.read_text().count("\n") > 6:
+                break
+            time.sleep(0.005)
+        os.kill(process.pid, signum)
+        _, stderr = process.communicate()
+        killed_rows = table.read_text().count("\n") - 1
+        if killed_rows < 54:
             break
-        time.sleep(0.005)
-    os.kill(process.pid, signum)
-    _, stderr = process.communicate()
-    killed_rows = table.read_text().count("\n") - 1
-    assert 0 < killed_rows < 54
+    assert 0 < killed_rows < 54, "every run of five ended before its signal"
     status = json.loads((out / "status.json").read_text())
     if signum != signal.SIGKILL:
         # A batch scheduler's SIGTERM, or Ctrl-C: exit 130, the status says why and at
