@@ -48,6 +48,7 @@ step:
 output:
   every: 0
   turning_points: true
+  jamming_frames: false
   precise_frames: true
   checkpoint_every: 10
   densities:
