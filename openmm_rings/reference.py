@@ -56,8 +56,8 @@ class Evaluation:
 
 
 
-def pair_terms(positions, box_length, constants):
-    """WCA pairs within the cutoff and their separation vectors.
+def pair_terms(positions, box_length, constants, reach=None):
+    """WCA pairs within the cutoff (or ``reach``) and their separation vectors.
 
     Parameters
     ----------
@@ -65,6 +65,8 @@ def pair_terms(positions, box_length, constants):
         Coordinates wrapped into [0, L).
     box_length : float
     constants : openmm_rings.model.ModelConstants
+    reach : float, optional
+        Search radius, below L / 2 (default: the WCA cutoff).
 
     Returns
     -------
@@ -74,7 +76,8 @@ def pair_terms(positions, box_length, constants):
         Minimum-image separations r_i - r_j.
     """
     tree = cKDTree(positions, boxsize=box_length)
-    pairs = tree.query_pairs(constants.wca_cutoff, output_type="ndarray")
+    pairs = tree.query_pairs(constants.wca_cutoff if reach is None else reach,
+                             output_type="ndarray")
     if len(pairs) == 0:
         pairs = np.zeros((0, 2), dtype=np.int64)
     d = minimum_image(rows(positions, pairs[:, 0]) - rows(positions, pairs[:, 1]), box_length)

@@ -13,8 +13,8 @@ otherwise drive the translation zero modes through 1 / mu). The step is capped a
 ``max_step`` per monomer and backtracked (halving): on the energy (Armijo) while the
 predicted decrease g . p stands well above the rounding of the energy change, and below
 that on |F|, |F(x + t p)|^2 <= (1 - 1e-4 t) |F(x)|^2 with the energy not rising beyond
-that rounding. The change is summed term by term
-(:func:`openmm_rings.reference.change_along`): differences of two totals fall below
+that rounding. The change is summed term by term from x's terms
+(:func:`openmm_rings.reference.energy_change`): differences of two totals fall below
 rounding at |F| ~ 1e-5 (which is why OpenMM's L-BFGS stalls), the term-by-term change
 steers to |F| < 1e-7; where even it cannot, a positive definite Newton direction makes |F|
 a valid merit function.
@@ -176,13 +176,20 @@ class NewtonPolish:
     def _line_search(self, x, ev, p, slope, box_length):
         """Backtrack along p from x: Armijo on the energy where its predicted change
         (``slope`` = g . p < 0) stands well above the rounding of the energy change
-        (summed term by term, :func:`openmm_rings.reference.change_along`), else on |F|^2.
+        (summed term by term, :func:`openmm_rings.reference.energy_change`), else on |F|^2.
 
         Returns ``((positions, evaluation) or None, t, evaluations)``.
         """
         asm = self.assembly
-        t = min(1.0, self.max_step / np.sqrt(np.max(np.sum(p * p, axis=1))))
+        longest = np.sqrt(np.max(np.sum(p * p, axis=1)))
+        t = min(1.0, self.max_step / longest)
         g_p = np.sum(np.abs(ev.forces[:, :2] * p))
+        # x's terms once, on every pair that can come within the cutoff along the line
+        # (no monomer moves more than t |p_i|): each trial's change then needs only them
+        reach = asm.constants.wca_cutoff + 2.0 * t * longest
+        pairs = reference.pair_terms(wrap(x[:, :2], box_length), box_length, asm.constants,
+                                     reach)[0]
+        start = reference.terms(asm.topology, asm.constants, x, box_length, pairs)
         for tried in range(1, 21):
             y = x.copy()
             y[:, :2] += t * p
@@ -190,8 +197,7 @@ class NewtonPolish:
             y = wrap(y, box_length)
             try:
                 trial = asm.evaluate(y, box_length)
-                change, scale = reference.change_along(asm.topology, asm.constants, x, moved,
-                                                       box_length)
+                change, scale = reference.energy_change(*start, moved, asm.constants)
             except BondBrokenError:
                 trial = None
             if trial is not None:

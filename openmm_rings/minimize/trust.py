@@ -183,9 +183,7 @@ class TrustRegionNewton:
         y = wrap(y, box_length)
         covered = model.covers(y, box_length)
         if covered:
-            with np.errstate(invalid="ignore", divide="ignore"):  # a bond past R_F: NaN
-                actual, scale = model.energy_change(x, moved, box_length)
-            noise = self.energy_rounding * (scale + size)
+            actual, noise = self._change(x, moved, box_length, size)
             if -predicted > 10.0 * noise and not actual / predicted > 1e-3:
                 return None
         try:
@@ -193,9 +191,14 @@ class TrustRegionNewton:
         except BondBrokenError:
             return None
         if not covered:
-            actual, scale = model.energy_change(x, moved, box_length)
-            noise = self.energy_rounding * (scale + size)
+            actual, noise = self._change(x, moved, box_length, size)
         return y, new, actual, noise
+
+    def _change(self, x, moved, box_length, size):
+        """(the model's term-by-term energy change along ``moved``, its rounding)."""
+        with np.errstate(invalid="ignore", divide="ignore"):  # a bond past R_F: NaN
+            actual, scale = self.model.energy_change(x, moved, box_length)
+        return actual, self.energy_rounding * (scale + size)
 
 
 def _accept(ev, gg, trial, change):

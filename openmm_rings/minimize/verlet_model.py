@@ -56,6 +56,7 @@ class VerletModel:
         self._box_length = None
         self._last = None
         self._anchor = None
+        self._pairs = None
 
     def evaluate(self, positions, box_length):
         """:class:`openmm_rings.reference.Evaluation` of ``positions`` (N, 3), wrapped."""
