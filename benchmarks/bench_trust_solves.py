@@ -45,7 +45,7 @@ def main(argv=None):
         _chain(run, assembly, checkpoint["positions"], step, box, alpha, args.steps)
         return
     new_box = box * alpha
-    x = rescale(checkpoint["positions"], None, box, new_box)
+    x = _remapped(run, assembly, checkpoint["positions"], box, new_box)
     start = assembly.evaluate(x, new_box)
     stage = TrustRegionNewton(assembly, max_solves=args.solves)
     t0 = time.perf_counter()
@@ -64,12 +64,18 @@ def _chain(run, assembly, positions, step, box, alpha, steps):
           f"{minimizer.describe()}")
     for k in range(step + 1, step + 1 + steps):
         new_box = box * alpha
-        result = minimizer.minimize(rescale(positions, None, box, new_box), new_box, ftol)
+        result = minimizer.minimize(_remapped(run, assembly, positions, box, new_box),
+                                    new_box, ftol)
         print(f"step {k}: {result.method} solves {result.newton_solves} device iterations "
               f"{result.iterations} wall {result.wall_time:.1f} s |F| {result.fnorm:.3e} "
               f"P {result.evaluation.pressure:.6e} lambda_min {result.lambda_min:.2e} "
               f"{result.stop_reason}", flush=True)
         positions, box = result.positions, new_box
+
+
+def _remapped(run, assembly, positions, box, new_box):
+    """The protocol's own box rescaling (``step.remap``) of ``positions``."""
+    return rescale(positions, assembly.ring_index, box, new_box, run.protocol["step"]["remap"])
 
 
 if __name__ == "__main__":
