@@ -88,8 +88,9 @@ class Minimizer:
     fallback : str, optional
         Device method that continues when ``method`` spends its budget.
     max_solves : int, optional
-        Factorizations per call of the second-order stage (default 20,000 for
-        ``"trust"``, 30 for ``"newton"``).
+        Factorizations per call of the second-order stage (default for ``"trust"``:
+        8 per monomer, at least 20,000 (:attr:`.trust.TrustRegionNewton.solves_per_monomer`);
+        30 for ``"newton"``).
     certify_rtol : float
         Saddle tolerance relative to the stiffest scale (:mod:`.certify`).
     lambda_min : bool

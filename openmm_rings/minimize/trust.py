@@ -10,7 +10,20 @@ default the start of the step):
 
 with mu raised fourfold until the factorization has no negative pivot (so H + mu s I is
 positive definite and p a descent direction whatever the curvature) and until no
-monomer moves more than ``max_step``. The step is accepted on the ratio of the actual to
+monomer moves more than ``max_step``. Pairs that a rejected step brought into the WCA
+cutoff, where H has no stiffness yet, are damped along their separation instead of
+everywhere (*contact damping*):
+
+    (H + mu s I + sum_p k_p n_p n_p^T) p = -g,
+
+k_p four times the contact's stiffness at the cutoff, decaying with mu after each
+accepted step and dropped once the pair is inside the cutoff (its stiffness is then in
+H) or at a new Verlet list; the step is re-solved with the same mu. A rejection with no
+new pair entering raises mu as before. The damping is positive semidefinite, so p stays
+a descent direction, and the model that judges the step is H's alone. Rings then slide
+past a forming contact instead of the whole system's step shrinking for it: on the
+25-ring chain half the solves, on 100-ring touching steps a fifth
+(benchmarks/RESULTS.md, "Contact damping"). The step is accepted on the ratio of the actual to
 the predicted energy change, rho = dU / (g . p + p . H p / 2) > 1e-3, and mu follows
 Nielsen's rule (mu x max(1/10, 1 - (2 rho - 1)^3) after an accepted step, x 2, 4, 8, 16,
 16, ... after rejected ones; Nielsen's floor is 1/3): a trust region in the metric of
@@ -45,6 +58,7 @@ from openmm_rings.minimize.newton import (
     vector_dot,
 )
 from openmm_rings.minimize.verlet_model import VerletModel
+from openmm_rings.potential import wca
 
 
 class TrustRegionNewton:
@@ -53,9 +67,10 @@ class TrustRegionNewton:
     Parameters
     ----------
     assembly : openmm_rings.Assembly
-    max_solves : int
-        Factorizations per call; the stage hands back to the device phase when spent
-        (the jamming step of a 25-ring compression at alpha = 0.998 took 5,392).
+    max_solves : int, optional
+        Factorizations per call; the stage hands back to the device phase when spent.
+        By default :attr:`solves_per_monomer` per monomer, at least
+        :attr:`least_solves`.
     shift : float
         Initial damping mu, relative to the stiffest scale s.
     max_shift : float
@@ -89,9 +104,35 @@ class TrustRegionNewton:
     its WCA rounding; benchmarks/RESULTS.md). Near jamming, steps that lower the energy
     while |F| rises (a ring sliding along a flat valley) are the way to the minimum."""
 
-    def __init__(self, assembly, max_solves=20000, shift=1e-4, max_shift=1e6, max_step=0.3,
+    contact_stiffness = 4.0
+    """Damping of a pair that a rejected trial step brought into the WCA cutoff, in units
+    of the contact's own stiffness there (:func:`.potential.wca.cutoff_stiffness`, 57
+    eps / sigma^2). The 25-ring chain's steps 1-13 (alpha 0.99) took 5,983, 5,662,
+    4,106, 5,102 and 4,580 solves at 1/4, 1, 4, 16 and 88 (decay 1), and 11,585 without
+    contact damping (benchmarks/RESULTS.md, "Contact damping")."""
+
+    contact_decay = 0.5
+    """A damped pair's stiffness falls by mu's factor to this power after each accepted
+    step (so it relaxes more slowly than mu): 0.25, 0.5, 1 and 2 took 3,978, 4,144,
+    4,106 and 6,566 solves on the same steps; without decay (0) the jammed steps crept
+    (steps 5-13: 24,056 solves), the damped pairs' normal motion held for good."""
+
+    solves_per_monomer = 8
+    """Default budget per monomer. A touching step's path (rings sliding past each
+    other, every contact entering the cutoff a rejected trial) grows with the system:
+    the costliest 25-ring steps took 5,400 solves (2.2 per monomer), 100-ring touching
+    steps 2,800-16,000, and step 41 of the 100-ring P30 sweep run 33,188 (3.3 per
+    monomer), converging by the stage alone where a budget of 20,000 would have handed
+    it to FIRE (benchmarks/RESULTS.md, "The trust stage's budget")."""
+
+    least_solves = 20000
+    """Smallest default budget (the fixed budget before 2026-12-17)."""
+
+    def __init__(self, assembly, max_solves=None, shift=1e-4, max_shift=1e6, max_step=0.3,
                  skin=0.5):
         self.assembly = assembly
+        if max_solves is None:
+            max_solves = max(self.least_solves, self.solves_per_monomer * assembly.n_monomers)
         self.max_solves = int(max_solves)
         self.shift = float(shift)
         self.max_shift = float(max_shift)
@@ -120,7 +161,8 @@ class TrustRegionNewton:
         x, ev = positions, evaluation
         solves = evaluations = 0
         mu, nu = self.shift, 2.0
-        upper = None
+        upper = pattern = None
+        contact = self.contact_stiffness * wca.cutoff_stiffness(asm.constants)
         reason = CONVERGED
         while ev.fnorm >= ftol:
             if solves >= self.max_solves:
@@ -131,9 +173,14 @@ class TrustRegionNewton:
                 break
             if upper is None:
                 upper = model.upper_hessian(x, box_length)
-                diagonal, pattern = model.diagonal_slots(), model.pattern
+                diagonal = model.diagonal_slots()
                 scale = upper.data[diagonal].max()
-            self._factor.factor(upper, mu * scale, diagonal, pattern)
+                if model.pattern is not pattern:  # a new list: no pair is damped
+                    pattern, damping = model.pattern, np.zeros(model.candidates)
+                else:  # pairs now in contact are in the Hessian
+                    damping[~model.outside(x) | (damping < 1e-6 * contact)] = 0.0
+                damped = self._damped(upper, x, damping)
+            self._factor.factor(damped, mu * scale, diagonal, pattern)
             solves += 1
             if self._factor.negative != 0 or self._factor.singular:
                 mu *= 4.0
@@ -155,8 +202,15 @@ class TrustRegionNewton:
             if accepted:
                 x, ev = trial[:2]
                 upper = None
-                mu = max(mu * max(self.fastest_decrease, 1.0 - (2.0 * rho - 1.0) ** 3), 1e-12)
+                factor = max(self.fastest_decrease, 1.0 - (2.0 * rho - 1.0) ** 3)
+                mu = max(mu * factor, 1e-12)
                 nu = 2.0
+                damping *= factor**self.contact_decay
+                continue
+            entering = model.entering(x, step) if contact > 0 and model.pattern is pattern else None
+            if entering is not None and np.any(entering & (damping == 0.0)):
+                damping[entering] = np.maximum(damping[entering], contact)
+                damped = self._damped(upper, x, damping)
             else:
                 mu *= nu
                 nu = min(2.0 * nu, 16.0)
@@ -164,6 +218,14 @@ class TrustRegionNewton:
         if reason == CONVERGED and ev.fnorm >= ftol:
             reason = STALLED
         return PolishOutcome(x, ev, reason, solves, evaluations + 1)
+
+    def _damped(self, upper, x, damping):
+        """``upper`` plus the contact damping: k_p n_p n_p^T on each damped pair p."""
+        if not np.any(damping):
+            return upper
+        damped = upper.copy()
+        damped.data += self.model.normal_stiffness(x, damping)
+        return damped
 
     def _trial(self, x, step, box_length, predicted, size):
         """(positions, evaluation, energy change, its rounding) of x + step, or None where

@@ -25,7 +25,7 @@ import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
 from openmm_rings import reference
-from openmm_rings.geometry import minimum_image, row_dot, wrap
+from openmm_rings.geometry import minimum_image, row_dot, rows, wrap
 from openmm_rings.hessian import block_contributions
 
 
@@ -109,6 +109,84 @@ class VerletModel:
             terms = reference.terms(asm.topology, asm.constants, positions, box_length, union)
         return reference.energy_change(*terms, step, asm.constants)
 
+    @property
+    def candidates(self):
+        """Candidate pairs of the current build (M)."""
+        return len(self._pairs)
+
+    def entering(self, positions, step):
+        """Candidate pairs outside the WCA cutoff at ``positions`` and inside it at
+        ``positions + step``, or None where ``positions`` is not the state of the last
+        :meth:`upper_hessian` on the current list.
+
+        Parameters
+        ----------
+        positions : ndarray, shape (N, 3)
+        step : ndarray, shape (N, 2)
+
+        Returns
+        -------
+        ndarray of bool, shape (M,) or None
+            Over the candidate pairs of this build.
+        """
+        pair = self._anchor_pairs(positions)
+        if pair is None:
+            return None
+        delta = rows(step, pair.pairs[:, 0]) - rows(step, pair.pairs[:, 1])
+        q0 = row_dot(pair.d, pair.d)
+        q1 = q0 + 2.0 * row_dot(pair.d, delta) + row_dot(delta, delta)
+        cut2 = self.assembly.constants.wca_cutoff ** 2
+        return (q0 >= cut2) & (q1 < cut2)
+
+    def outside(self, positions):
+        """Candidate pairs at or past the WCA cutoff at ``positions`` (bool, shape (M,)),
+        or None as for :meth:`entering`."""
+        pair = self._anchor_pairs(positions)
+        if pair is None:
+            return None
+        return row_dot(pair.d, pair.d) >= self.assembly.constants.wca_cutoff ** 2
+
+    def normal_stiffness(self, positions, stiffness):
+        """Data of :meth:`upper_hessian`'s pattern holding k_p n_p n_p^T on each
+        candidate pair p, n_p its unit separation at ``positions``: the Hessian of
+        springs k_p / 2 (n_p . (dr_i - dr_j))^2 across the pairs.
+
+        Parameters
+        ----------
+        positions : ndarray, shape (N, 3)
+            The state of the last :meth:`upper_hessian` on the current list.
+        stiffness : ndarray, shape (M,)
+            k_p >= 0 per candidate pair of this build (reduced energy / length^2).
+
+        Returns
+        -------
+        ndarray, shape (nnz,)
+            To add to the ``data`` of the upper triangle (same pattern).
+        """
+        pair = self._anchor_pairs(positions)
+        if pair is None:
+            raise ValueError("positions is not the state of the last Hessian on this list")
+        on = np.nonzero(stiffness > 0.0)[0]
+        d = rows(pair.d, on)
+        n = d / np.sqrt(row_dot(d, d))[:, None]
+        h = (stiffness[on, None, None] * n[:, :, None] * n[:, None, :]).reshape(-1, 4)
+        data = np.zeros(len(self._indices))
+        m = len(self._pairs)
+        for t, sign in enumerate((1.0, 1.0, -1.0, -1.0)):  # blocks (i,i), (j,j), (i,j), (j,i)
+            slots = self._scalar_slots[(4 * (t * m + on))[:, None] + np.arange(4)]
+            kept = slots >= 0
+            np.add.at(data, slots[kept], sign * h[kept])
+        return data
+
+    def _anchor_pairs(self, positions):
+        """The pair terms of the last Hessian's state if that is ``positions`` and they are
+        on the current list, else None."""
+        anchor = self._anchor
+        if (anchor is None or anchor[2][0].pairs is not self._pairs
+                or not np.array_equal(anchor[0], positions)):
+            return None
+        return anchor[2][0]
+
     def diagonal_slots(self):
         """Indices of the diagonal entries in the data of :meth:`upper_hessian`, shape (2N,)."""
         return self._diagonal
@@ -162,6 +240,10 @@ class VerletModel:
         keys = c[kept] * n + r[kept]  # column-major: CSC order
         unique, slots = np.unique(keys, return_inverse=True)
         self._kept, self._slots = kept, slots
+        # the data slot of every scalar of every block (-1: below the diagonal); the
+        # pair blocks come first, (i,i), (j,j), (i,j), (j,i), each over every pair
+        self._scalar_slots = np.full(len(r), -1, dtype=np.int64)
+        self._scalar_slots[kept] = slots
         self._indices = (unique % n).astype(np.int32)
         self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
         self._diagonal = np.searchsorted(unique, np.arange(n) * (n + 1))

@@ -79,3 +79,9 @@ def phi_change(q, dq, constants):
     dw = -2.0 * sig2**3 * dq * (q * q + p + q1 * q1) / (p * p * p)
     dw = np.where(in0 & in1, dw, w1 - w0)
     return constants.epsilon * dw * (w0 + w1)
+
+
+def cutoff_stiffness(constants):
+    """d^2 U / dr^2 just inside the cutoff, 72 eps / r_c^2 (about 57 eps / sigma^2): the
+    stiffness a contact has as it forms (U and U' vanish there, U'' does not)."""
+    return 72.0 * constants.epsilon / constants.wca_cutoff**2

@@ -57,6 +57,98 @@ def test_model_equals_the_independent_evaluator_across_builds(overlapping):
     np.testing.assert_array_equal(patterns[0][2], patterns[1][2])
 
 
+def _separations(assembly, x, length, pairs):
+    """Minimum-image distances of ``pairs`` at ``x``, computed here with numpy alone."""
+    d = x[pairs[:, 0], :2] - x[pairs[:, 1], :2]
+    d -= length * np.round(d / length)
+    return d, np.sqrt(np.sum(d * d, axis=1))
+
+
+def test_entering_and_outside_pairs_match_direct_distances(jammed_minimum):
+    """For a random step, the pairs flagged as entering are exactly the candidates at or
+    past the cutoff before and inside it after (distances by numpy here); before the
+    state has a Hessian on the list, and after a rebuild, there is no answer (None)."""
+    assembly, positions, length = jammed_minimum
+    model = VerletModel(assembly, skin=0.5)
+    x = wrap(positions, length)
+    assert model.entering(x, np.zeros((len(x), 2))) is None
+    model.upper_hessian(x, length)
+    pairs = model._pairs
+    cut = assembly.constants.wca_cutoff
+    _, r0 = _separations(assembly, x, length, pairs)
+    np.testing.assert_array_equal(model.outside(x), r0 >= cut)
+    step = np.random.default_rng(4).normal(scale=0.05, size=(len(x), 2))
+    moved = x.copy()
+    moved[:, :2] += step
+    _, r1 = _separations(assembly, moved, length, pairs)
+    entering = model.entering(x, step)
+    assert entering.sum() > 0
+    np.testing.assert_array_equal(entering, (r0 >= cut) & (r1 < cut))
+    model.evaluate(_moved(x, length, 0.5, 2, assembly.ring_index), length)  # a new list
+    assert model.entering(x, step) is None and model.outside(x) is None
+
+
+def test_normal_stiffness_is_the_hessian_of_springs_across_pairs(jammed_minimum):
+    """normal_stiffness on the pattern equals the dense Hessian of sum_p k_p / 2
+    (n_p . (u_i - u_j))^2, built here entry by entry, and adds to the pattern's data
+    without changing it."""
+    assembly, positions, length = jammed_minimum
+    model = VerletModel(assembly, skin=0.5)
+    x = wrap(positions, length)
+    upper = model.upper_hessian(x, length)
+    pairs = model._pairs
+    k = np.zeros(len(pairs))
+    chosen = np.random.default_rng(5).choice(len(pairs), size=40, replace=False)
+    k[chosen] = np.linspace(1.0, 200.0, 40)
+    extra = upper.copy()
+    extra.data = model.normal_stiffness(x, k)
+    d, r = _separations(assembly, x, length, pairs)
+    dense = np.zeros((2 * len(x), 2 * len(x)))
+    for p in chosen:
+        n = d[p] / r[p]
+        i, j = pairs[p]
+        coupling = np.zeros(2 * len(x))  # d(n . (u_i - u_j)) / du
+        coupling[2 * i:2 * i + 2] += n
+        coupling[2 * j:2 * j + 2] -= n
+        dense += k[p] * np.outer(coupling, coupling)
+    np.testing.assert_allclose(_full(extra).toarray(), dense, rtol=0, atol=1e-12 * k.max())
+    with pytest.raises(ValueError, match="last Hessian"):
+        model.normal_stiffness(_moved(x, length, 0.01, 6), k)
+
+
+def test_contact_damping_reaches_the_same_tolerance_as_global_damping(jammed_minimum, step,
+                                                                    monkeypatch):
+    """With contact damping (the default) and without it (stiffness 0: mu alone) the stage
+    converges from the same compressed start to |F| < 1e-7 at a minimum (dense
+    spectrum), and contact damping damps pairs on the way (the step counter of the
+    damped branch moves)."""
+    assembly, positions, length = jammed_minimum
+    x, new_length = step(positions, length, 0.99)
+    start = assembly.evaluate(x, new_length)
+    calls = []
+    original = VerletModel.normal_stiffness
+
+    def counted(self, *args):
+        calls.append(1)
+        return original(self, *args)
+
+    monkeypatch.setattr(VerletModel, "normal_stiffness", counted)
+    outcomes = {}
+    for stiffness in (TrustRegionNewton.contact_stiffness, 0.0):
+        stage = TrustRegionNewton(assembly)
+        stage.contact_stiffness = stiffness
+        outcomes[stiffness] = stage.run(x, start, new_length, FTOL)
+        if stiffness:
+            assert calls, "no pair was damped"
+            used = len(calls)
+    assert len(calls) == used  # stiffness 0: nothing damped
+    for outcome in outcomes.values():
+        check = assembly.evaluate(outcome.positions, new_length)
+        assert outcome.reason == CONVERGED and check.fnorm < FTOL
+        spectrum = np.linalg.eigvalsh(assembly.hessian(outcome.positions, new_length).toarray())
+        assert spectrum[0] >= -1e-8 * spectrum[-1]
+
+
 @pytest.mark.parametrize("backend", ["qdldl", "superlu"])
 def test_pattern_factor_solves_and_counts_like_dense_algebra(jammed_minimum, backend,
                                                              monkeypatch):
@@ -109,6 +201,24 @@ def test_budget_returns_the_lowest_energy_state(overlapping):
     outcome = TrustRegionNewton(assembly, max_solves=half).run(x, start, length, FTOL)
     assert outcome.reason == "budget" and outcome.solves == half
     assert outcome.evaluation.energy < start.energy and outcome.evaluation.fnorm > FTOL
+
+
+def test_default_budget_grows_with_the_system(overlapping):
+    """The default budget is solves_per_monomer per monomer, never below least_solves,
+    and the Minimizer's stage takes it when max_solves is not given."""
+    assembly, _, _ = overlapping
+    small = TrustRegionNewton(assembly)
+    assert small.max_solves == max(small.least_solves, small.solves_per_monomer
+                                   * assembly.n_monomers)
+
+    class _Large:
+        n_monomers = 10 * TrustRegionNewton.least_solves
+
+    large = TrustRegionNewton(_Large())
+    assert large.max_solves == 10 * TrustRegionNewton.least_solves * large.solves_per_monomer
+    assert TrustRegionNewton(assembly, max_solves=7).max_solves == 7
+    minimizer = Minimizer(assembly, platform="Reference", polish="trust")
+    assert minimizer.polish.max_solves == small.max_solves
 
 
 def test_restart_makes_runs_repeat_bit_for_bit(jammed_minimum, step):

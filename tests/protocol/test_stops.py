@@ -124,7 +124,8 @@ def test_sigterm_inside_a_long_openmm_call_is_recorded_before_a_sigkill(tiny_pro
     deadline = time.monotonic() + 120
     while not (out / "topology.psf").exists() and time.monotonic() < deadline:
         time.sleep(0.01)
-    time.sleep(1.5)  # equilibration (200 Langevin steps) done: inside the minimization
+    time.sleep(4.0)  # past equilibration and the device Context's creation (~1 s, more on
+    # a loaded machine): inside the one FIRE call, which lasts > 40 s
     os.kill(process.pid, signal.SIGTERM)
     time.sleep(1.5)  # the grace period
     os.kill(process.pid, signal.SIGKILL)
