@@ -207,7 +207,7 @@ class TrustRegionNewton:
                 nu = 2.0
                 damping *= factor**self.contact_decay
                 continue
-            entering = model.entering(x, step) if contact > 0 and model.pattern is pattern else None
+            entering = model.entering(x, step) if contact > 0 else None  # None: list rebuilt
             if entering is not None and np.any(entering & (damping == 0.0)):
                 damping[entering] = np.maximum(damping[entering], contact)
                 damped = self._damped(upper, x, damping)
