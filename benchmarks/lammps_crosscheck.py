@@ -21,6 +21,10 @@ Usage::
 Writes the CSV, a PNG of P(rho) beside it, and prints rho_J and Z_J of both. The run
 may still be going: steps it has not reached yet get empty run columns, and
 ``--merge`` later refills them from the run without running LAMMPS again.
+
+The CSV is rewritten after every LAMMPS step, beside ``OUT.state.npz`` (the LAMMPS
+positions and L after that step), so a long cross-check (hours at 100 rings) loses at
+most one step when stopped: ``--resume`` continues from the last step written.
 """
 
 import argparse
@@ -45,6 +49,8 @@ def parse(argv):
     p.add_argument("--jamming-pressure", type=float, default=1e-6, help="P_J")
     p.add_argument("--merge", action="store_true",
                    help="reuse the LAMMPS columns of --out; refill the run's columns")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the LAMMPS chain of --out from its last written step")
     return p.parse_args(argv)
 
 
@@ -61,20 +67,33 @@ def compression_lengths(run):
     return lengths
 
 
-def run_lammps(run, lengths, styles, max_iterations):
-    """LAMMPS states along ``lengths`` from the run's frame 0; one dict per step."""
+def run_lammps(run, lengths, styles, max_iterations, out_csv, done=()):
+    """LAMMPS states along ``lengths``; one dict per step, written as they come.
+
+    ``done`` are the rows of an earlier, interrupted call on the same ``out_csv``: the
+    chain continues from its state file instead of the run's frame 0.
+    """
     import numpy as np
     from lammps_rings import LammpsRings
 
     from openmm_rings.protocol.observe import state_observables
 
     ftol = float(run.protocol["step"]["ftol"])
-    frames = run.frames
-    start = int(frames["frame"][np.flatnonzero(frames["step"] == 0)[0]])
     assembly = run.assembly()
-    lmp = LammpsRings(assembly, run.positions(start), run.box_length(start))
-    out = []
-    for step, length in enumerate(lengths, start=1):
+    state_path = _state_path(out_csv)
+    out = list(done)
+    if out:
+        with np.load(state_path) as saved:
+            if int(saved["step"]) != len(out):
+                sys.exit(f"{state_path} holds step {int(saved['step'])}, {out_csv} "
+                         f"{len(out)} rows: not one chain; run again without --resume")
+            positions, box_length = saved["positions"], float(saved["box_length"])
+    else:
+        frames = run.frames
+        start = int(frames["frame"][np.flatnonzero(frames["step"] == 0)[0]])
+        positions, box_length = run.positions(start), run.box_length(start)
+    lmp = LammpsRings(assembly, positions, box_length)
+    for step, length in enumerate(lengths[len(out):], start=len(out) + 1):
         lmp.scale_box(length / lmp.box_length)
         t0 = time.perf_counter()
         used, iterations = [], 0
@@ -98,8 +117,33 @@ def run_lammps(run, lengths, styles, max_iterations):
         print(f"step {step:4d} rho {r['rho']:.5f}  P lammps {r['P_lammps']:+.3e}"
               f"  |F| {r['fnorm_lammps']:.1e} {r['styles_lammps']} {r['iterations_lammps']}"
               f" iterations {r['wall_s_lammps']:.0f} s", flush=True)
+        _write(out_csv, out, run)
+        np.savez(state_path.with_suffix(".tmp.npz"), positions=positions,
+                 box_length=lmp.box_length, step=step)
+        state_path.with_suffix(".tmp.npz").replace(state_path)
     lmp.close()
     return out
+
+
+def _state_path(out_csv):
+    return out_csv.with_suffix(".state.npz")
+
+
+def _read(out_csv):
+    with open(out_csv) as handle:
+        return [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(handle)]
+
+
+def _write(out_csv, rows, run):
+    """The CSV of ``rows`` with the run's columns, replaced in one rename."""
+    add_run_columns(rows, run)
+    out_csv.parent.mkdir(parents=True, exist_ok=True)
+    partial = out_csv.with_suffix(".tmp.csv")
+    with open(partial, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    partial.replace(out_csv)
 
 
 def add_run_columns(rows, run):
@@ -124,17 +168,13 @@ def main(argv=None):
     if run.protocol["step"].get("remap", "affine") != "affine":
         sys.exit("the cross-check follows affine remapping; this run remaps ring centres")
     if args.merge:
-        with open(args.out) as handle:
-            rows = [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(handle)]
+        rows = _read(args.out)
     else:
         lengths = compression_lengths(run)[: args.max_steps]
-        rows = run_lammps(run, lengths, args.styles.split(","), args.max_iterations)
-    add_run_columns(rows, run)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out, "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
+        done = _read(args.out) if args.resume and args.out.exists() else ()
+        rows = run_lammps(run, lengths, args.styles.split(","), args.max_iterations,
+                          args.out, done)
+    _write(args.out, rows, run)
     summary = {who: _jamming(rows, who, args.jamming_pressure) for who in ("run", "lammps")}
     for who, (rho_j, z_j, floor) in summary.items():
         print(f"{who:7s} rho_J = {rho_j:.5f}  Z_J = {z_j:.3f}  max|P| before rho_J = {floor:.2e}")
