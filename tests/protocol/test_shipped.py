@@ -9,7 +9,8 @@ from openmm_rings.protocol import load_protocol
 from openmm_rings.sweep import load_sweep
 
 PROTOCOLS = Path(__file__).resolve().parents[2] / "protocols"
-FILES = sorted(PROTOCOLS.glob("*.yaml")) + sorted(PROTOCOLS.glob("reduced/*.yaml"))
+FILES = [path for pattern in ("*.yaml", "reduced/*.yaml", "100rings/*.yaml")
+         for path in sorted(PROTOCOLS.glob(pattern))]
 PAPER = [path for path in FILES if path.name.startswith("fig")]
 
 
