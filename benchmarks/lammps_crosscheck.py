@@ -18,6 +18,9 @@ Usage::
 
     python benchmarks/lammps_crosscheck.py RUN_DIR --out docs/reproduction/lammps_crosscheck.csv
 
+The CSV also has, per LAMMPS step, the rattlers (rings outside the 2-core of the
+contact network, :func:`openmm_rings.analysis.load_bearing`) and Z without them.
+
 Writes the CSV, a PNG of P(rho) beside it, and prints rho_J and Z_J of both. The run
 may still be going: steps it has not reached yet get empty run columns, and
 ``--merge`` later refills them from the run without running LAMMPS again.
@@ -35,8 +38,8 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 COLUMNS = ("step", "rho", "L", "P_run", "P_lammps", "E_run", "E_lammps", "Z_run",
-           "Z_lammps", "fnorm_lammps", "converged_lammps", "iterations_lammps",
-           "styles_lammps", "wall_s_lammps")
+           "Z_lammps", "rattlers_lammps", "Z_2_lammps", "fnorm_lammps", "converged_lammps",
+           "iterations_lammps", "styles_lammps", "wall_s_lammps")
 
 
 def parse(argv):
@@ -76,6 +79,7 @@ def run_lammps(run, lengths, styles, max_iterations, out_csv, done=()):
     import numpy as np
     from lammps_rings import LammpsRings
 
+    from openmm_rings.analysis import load_bearing, ring_contacts
     from openmm_rings.protocol.observe import state_observables
 
     ftol = float(run.protocol["step"]["ftol"])
@@ -106,9 +110,12 @@ def run_lammps(run, lengths, styles, max_iterations, out_csv, done=()):
             if evaluation.fnorm < ftol:
                 break
         state = state_observables(assembly, positions, lmp.box_length, evaluation)
+        pairs = ring_contacts(positions, assembly.ring_index, lmp.box_length)
+        kept, z_2 = load_bearing(pairs, len(assembly.ring_sizes), min_contacts=2)
         out.append({
             "step": step, "rho": state["rho"], "L": lmp.box_length,
             "P_lammps": state["P"], "E_lammps": state["E"], "Z_lammps": state["Z"],
+            "rattlers_lammps": int(kept.size - kept.sum()), "Z_2_lammps": z_2,
             "fnorm_lammps": evaluation.fnorm, "converged_lammps": evaluation.fnorm < ftol,
             "iterations_lammps": iterations, "styles_lammps": "+".join(used),
             "wall_s_lammps": time.perf_counter() - t0,
