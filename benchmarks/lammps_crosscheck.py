@@ -19,7 +19,9 @@ Usage::
     python benchmarks/lammps_crosscheck.py RUN_DIR --out docs/reproduction/lammps_crosscheck.csv
 
 The CSV also has, per LAMMPS step, the rattlers (rings outside the 2-core of the
-contact network, :func:`openmm_rings.analysis.load_bearing`) and Z without them.
+contact network, :func:`openmm_rings.analysis.load_bearing`), Z without them, <a> and
+chi_a, and the Hessian's negative eigenvalues (``negative_lammps``, the toolkit's
+certificate: 0 is a minimum, more a saddle that ``|F| < ftol`` alone does not reveal).
 
 Writes the CSV, a PNG of P(rho) beside it, and prints rho_J and Z_J of both. The run
 may still be going: steps it has not reached yet get empty run columns, and
@@ -38,8 +40,9 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 COLUMNS = ("step", "rho", "L", "P_run", "P_lammps", "E_run", "E_lammps", "Z_run",
-           "Z_lammps", "rattlers_lammps", "Z_2_lammps", "fnorm_lammps", "converged_lammps",
-           "iterations_lammps", "styles_lammps", "wall_s_lammps")
+           "Z_lammps", "rattlers_lammps", "Z_2_lammps", "mean_a_lammps", "chi_a_lammps",
+           "fnorm_lammps", "converged_lammps", "negative_lammps", "iterations_lammps",
+           "styles_lammps", "wall_s_lammps")
 
 
 def parse(argv):
@@ -80,10 +83,12 @@ def run_lammps(run, lengths, styles, max_iterations, out_csv, done=()):
     from lammps_rings import LammpsRings
 
     from openmm_rings.analysis import load_bearing, ring_contacts
+    from openmm_rings.minimize.certify import Certifier
     from openmm_rings.protocol.observe import state_observables
 
     ftol = float(run.protocol["step"]["ftol"])
     assembly = run.assembly()
+    certifier = Certifier(assembly, spectrum=False)
     state_path = _state_path(out_csv)
     out = list(done)
     if out:
@@ -116,6 +121,8 @@ def run_lammps(run, lengths, styles, max_iterations, out_csv, done=()):
             "step": step, "rho": state["rho"], "L": lmp.box_length,
             "P_lammps": state["P"], "E_lammps": state["E"], "Z_lammps": state["Z"],
             "rattlers_lammps": int(kept.size - kept.sum()), "Z_2_lammps": z_2,
+            "mean_a_lammps": state["mean_a"], "chi_a_lammps": state["chi_a"],
+            "negative_lammps": certifier.certify(positions, lmp.box_length).negative,
             "fnorm_lammps": evaluation.fnorm, "converged_lammps": evaluation.fnorm < ftol,
             "iterations_lammps": iterations, "styles_lammps": "+".join(used),
             "wall_s_lammps": time.perf_counter() - t0,
