@@ -7,6 +7,10 @@ with and without rattlers (2-core), rho_b from the chi_a rule, the B maximum, th
 number of steps and the minimizer's wall time; P interpolated at common densities
 (``--densities``, linear in ln rho between the steps); and a figure of P(rho).
 
+An input may also be the CSV of ``benchmarks/lammps_crosscheck.py`` (LAMMPS on the same
+start and boxes): its row is computed from the LAMMPS columns by the same functions
+(:mod:`openmm_rings.analysis`), with the LAMMPS iterations in place of the solves.
+
     python analysis/first_compressions.py RUN_A RUN_B ... --labels "0.99" "0.998" \\
         --out docs/reproduction/stepsize/stepsize.csv --figure docs/reproduction/stepsize/P.png
 """
@@ -18,11 +22,20 @@ from pathlib import Path
 
 import numpy as np
 
+from openmm_rings.analysis import (
+    JAMMING_PRESSURE,
+    buckling_density,
+    bulk_modulus,
+    jamming_density,
+    z_at_jamming,
+)
 from openmm_rings.io import read_observables
 
 
 def row(run, label, densities):
-    """The comparison row of one analysed run directory."""
+    """The comparison row of one analysed run directory or LAMMPS cross-check CSV."""
+    if run.suffix == ".csv":
+        return lammps_row(run, label, densities)
     branches = list(csv.DictReader(open(run / "analysis" / "branches.csv")))
     jamming = list(csv.DictReader(open(run / "analysis" / "jamming.csv")))
     obs = read_observables(run / "observables.csv")
@@ -34,7 +47,34 @@ def row(run, label, densities):
            "rattlers": int(jamming[0]["rattlers_2"]), "rho_b": float(branches[0]["rho_b"]),
            "rho_B_max": float(branches[0]["rho_B_max"]),
            "wall_s": float(np.sum(obs["wall_s"][first])),
-           "solves": int(np.sum(obs["newton_solves"][first]))}
+           "solves": int(np.sum(obs["newton_solves"][first])), "iterations": 0}
+    return _with_pressures(out, rho, pressure, densities)
+
+
+def lammps_row(path, label, densities):
+    """The comparison row of a ``benchmarks/lammps_crosscheck.py`` CSV (its LAMMPS columns)."""
+    table = list(csv.DictReader(open(path)))
+    column = {k: np.array([float(r[k] or "nan") for r in table])
+              for k in ("rho", "P_lammps", "Z_lammps", "Z_2_lammps", "rattlers_lammps",
+                        "chi_a_lammps", "wall_s_lammps", "iterations_lammps")}
+    rho, pressure = column["rho"], column["P_lammps"]
+    rho_j = jamming_density(rho, pressure, JAMMING_PRESSURE)
+    k = int(np.flatnonzero(rho == rho_j)[0]) if np.isfinite(rho_j) else None
+    modulus = bulk_modulus(rho, pressure)
+    out = {"run": label, "steps": len(table), "rho_J": rho_j,
+           "P_J": float(pressure[k]) if k is not None else float("nan"),
+           "Z_J": z_at_jamming(rho, pressure, column["Z_lammps"], JAMMING_PRESSURE),
+           "Z_J_no_rattlers": float(column["Z_2_lammps"][k]) if k is not None else float("nan"),
+           "rattlers": int(column["rattlers_lammps"][k]) if k is not None else -1,
+           "rho_b": buckling_density(rho, column["chi_a_lammps"],
+                                     rho_j if np.isfinite(rho_j) else None),
+           "rho_B_max": float(rho[np.argmax(modulus)]),
+           "wall_s": float(np.sum(column["wall_s_lammps"])), "solves": 0,
+           "iterations": int(np.sum(column["iterations_lammps"]))}
+    return _with_pressures(out, rho, pressure, densities)
+
+
+def _with_pressures(out, rho, pressure, densities):
     for d in densities:
         out[f"P({d:g})"] = float(np.interp(np.log(d), np.log(rho), pressure))
     return out, (rho, pressure)

@@ -42,3 +42,35 @@ def test_labels_must_match_the_runs(analysed, tmp_path, capsys):
     assert script["main"]([str(analysed), "--labels", "a", "b", "--out",
                            str(tmp_path / "x.csv")]) == 2
     assert "--labels" in capsys.readouterr().err
+
+
+def test_a_lammps_crosscheck_csv_gives_the_rows_of_the_same_states(analysed, tmp_path):
+    # The same states written as a cross-check's LAMMPS columns: the same rho_J, Z_J,
+    # rho_b and B maximum as the run's own branches.csv, computed from the CSV alone.
+    obs = read_observables(analysed / "observables.csv")
+    branch = next(csv.DictReader(open(analysed / "analysis" / "branches.csv")))
+    jam = next(csv.DictReader(open(analysed / "analysis" / "jamming.csv")))
+    leg = np.flatnonzero(obs["leg"] == 0)
+    columns = ("rho", "P_lammps", "Z_lammps", "Z_2_lammps", "rattlers_lammps",
+               "chi_a_lammps", "wall_s_lammps", "iterations_lammps")
+    table = tmp_path / "lammps.csv"
+    with open(table, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=columns)
+        writer.writeheader()
+        for r in leg:
+            jammed = int(obs["step"][r]) == int(jam["step"])
+            writer.writerow({"rho": repr(float(obs["rho"][r])),
+                             "P_lammps": repr(float(obs["P"][r])), "Z_lammps": obs["Z"][r],
+                             "chi_a_lammps": repr(float(obs["chi_a"][r])),
+                             "Z_2_lammps": jam["Z_2"] if jammed else "",
+                             "rattlers_lammps": jam["rattlers_2"] if jammed else "",
+                             "wall_s_lammps": 1.0, "iterations_lammps": 7})
+    out = tmp_path / "rows.csv"
+    script = runpy.run_path(str(SCRIPT))
+    assert script["main"]([str(analysed), str(table), "--out", str(out)]) == 0
+    run, lammps = csv.DictReader(open(out))
+    assert np.isfinite(float(branch["rho_J"]))
+    for key in ("rho_J", "Z_J", "rho_b", "rho_B_max", "Z_J_no_rattlers", "rattlers", "P_J"):
+        assert float(lammps[key]) == pytest.approx(float(run[key]), rel=1e-9), key
+    assert float(lammps["rho_J"]) == pytest.approx(float(branch["rho_J"]), rel=1e-12)
+    assert float(lammps["wall_s"]) == len(leg) and int(lammps["iterations"]) == 7 * len(leg)
