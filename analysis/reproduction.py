@@ -11,8 +11,11 @@ compared where both ran). Missing runs give empty rows.
     python analysis/reproduction.py runs/reduced --out docs/reproduction
 
 With ``--seeds SWEEP ...`` every run of those sweep directories adds its first
-compression's Z_J (all rings, and without rattlers where it kept a frame at rho_J) as a
-row of its own, with its size and seed: one row per system and seed. A sweep run (a run
+compression's rho_J and Z_J (all rings, and without rattlers where it kept a frame at
+rho_J) as rows of their own, with its size and seed: one row per system and seed.
+``sizes.csv`` (and the size table of ``numbers.md``) gathers these rows, the main runs'
+included, into a mean, a standard deviation over seeds and a seed count per quantity,
+system and ring count. A sweep run (a run
 directory: it holds its topology) is analyzed (no figures) into ``--out/SWEEP/RUN`` with
 its small files; a folder of such copies (``docs/reproduction/jamming_seeds``) is read as
 it is.
@@ -101,6 +104,12 @@ QUANTITIES = (
     "rho at min dP, last cycle",
 )
 """Rows of the numbers table, in order."""
+SIZE_QUANTITIES = (
+    "rho_J, first compression",
+    "Z_J, first compression",
+    "Z_J without rattlers, first compression",
+)
+"""Quantities measured on many seeds: ``sizes.csv`` gives their seed statistics."""
 FIGURES = (
     ("fig1", [("fig1_compression_M0", "fig2_cycles_M0"),
               ("fig1_compression_K30", "fig3_cycles_K30"),
@@ -233,8 +242,9 @@ def seed_runs(folders, out, analyze_runs=True):
     facts : dict
         ``"SWEEP/RUN"`` -> the run's facts (as :func:`analyze_run`'s).
     rows : list of dict
-        Rows of ``numbers.csv``: "Z_J, first compression" of each run, and "Z_J without
-        rattlers, first compression" where its first jamming has a frame.
+        Rows of ``numbers.csv``: "rho_J, first compression" and "Z_J, first compression"
+        of each run, and "Z_J without rattlers, first compression" where its first
+        jamming has a frame.
     """
     facts, rows = {}, []
     for folder in folders:
@@ -248,7 +258,8 @@ def seed_runs(folders, out, analyze_runs=True):
             first = [r for r in read_csv(copy / "jamming.csv") if r["leg"] == 0][:1]
             if not first:
                 continue
-            values = [("Z_J, first compression", first[0]["Z"])]
+            values = [("rho_J, first compression", first[0]["rho_J"]),
+                      ("Z_J, first compression", first[0]["Z"])]
             if first[0]["frame"] >= 0:
                 values.append(("Z_J without rattlers, first compression", first[0]["Z_2"]))
             for quantity, value in values:
@@ -280,10 +291,59 @@ def _size(fact):
     return f"{fact['n_rings']} rings, {fact['monomers']} monomers"
 
 
+def size_rows(rows):
+    """Seed statistics of the :data:`SIZE_QUANTITIES` rows of ``numbers.csv``, per size.
+
+    Parameters
+    ----------
+    rows : list of dict
+        ``numbers.csv`` rows (``quantity, system, paper, ours, run, size, seed``).
+
+    Returns
+    -------
+    list of dict
+        One per quantity, system and ring count with a value: ``quantity, system, rings,
+        seeds`` (how many), ``mean``, ``sd`` (sample standard deviation over seeds, NaN
+        for one), ``paper``, ``values`` (``seed:value``, ';'-joined). A seed counts once
+        (its first row: the main runs' come before the sweeps').
+    """
+    groups = {}
+    for r in rows:
+        if (r["quantity"] in SIZE_QUANTITIES and r["size"] and r["ours"] != ""
+                and not _missing(r["ours"])):
+            key = (r["quantity"], r["system"], int(r["size"].split()[0]))
+            groups.setdefault(key, {}).setdefault(int(r["seed"]), float(r["ours"]))
+    out = []
+    for quantity, system, rings in sorted(groups, key=lambda k: (
+            SIZE_QUANTITIES.index(k[0]), SYSTEMS.index(k[1]), k[2])):
+        by_seed = groups[quantity, system, rings]
+        values = list(by_seed.values())
+        mean = math.fsum(values) / len(values)
+        sd = (math.sqrt(math.fsum((v - mean) ** 2 for v in values) / (len(values) - 1))
+              if len(values) > 1 else float("nan"))
+        out.append({"quantity": quantity, "system": system, "rings": rings,
+                    "seeds": len(values), "mean": mean, "sd": sd,
+                    "paper": PAPER.get((quantity, system), ""),
+                    "values": ";".join(f"{k}:{v:.4g}" for k, v in sorted(by_seed.items()))})
+    return out
+
+
+def _size_lines(rows):
+    lines = ["", "Sizes: the first-compression numbers over seeds (`sizes.csv`; sd is the "
+             "sample standard deviation over seeds, '-' for one seed).", "",
+             "| quantity | system | rings | seeds | mean | sd | paper (N = 1000 rings) |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        sd = "-" if math.isnan(r["sd"]) else f"{r['sd']:.2g}"
+        lines.append(f"| {r['quantity']} | {r['system']} | {r['rings']} | {r['seeds']} | "
+                     f"{r['mean']:.4g} | {sd} | {_text(r['paper'])} |")
+    return lines
+
+
 def write_numbers(found, facts, out, memory=(), seeds=()):
-    """``numbers.csv`` and ``numbers.md``: every paper quantity and every one we measured,
-    then the ``seeds`` rows (:func:`seed_runs`), then the runs, then the ``memory`` rows
-    (:func:`memory_rows`) if any."""
+    """``numbers.csv``, ``sizes.csv`` and ``numbers.md``: every paper quantity and every
+    one we measured, then the ``seeds`` rows (:func:`seed_runs`), then the runs, then the
+    sizes (:func:`size_rows`), then the ``memory`` rows (:func:`memory_rows`) if any."""
     keys = [(q, s) for q in QUANTITIES for s in SYSTEMS if (q, s) in PAPER or (q, s) in found]
     rows = []
     for quantity, system in keys:
@@ -312,6 +372,13 @@ def write_numbers(found, facts, out, memory=(), seeds=()):
     for run, fact in sorted(facts.items()):
         lines.append(f"| {run} | {fact['n_rings']} | {fact['monomers']} | {fact['seed']} | "
                      f"{fact['steps']} | {fact['unconverged']} | {fact['wall_s'] / 3600:.2f} |")
+    sizes = size_rows(rows)
+    if sizes:
+        with open(out / "sizes.csv", "w", newline="") as handle:
+            writer = csv.DictWriter(handle, fieldnames=list(sizes[0]))
+            writer.writeheader()
+            writer.writerows(sizes)
+        lines += _size_lines(sizes)
     if memory:
         lines += _memory_lines(memory)
     (out / "numbers.md").write_text("\n".join(lines) + "\n")

@@ -213,11 +213,16 @@ def test_seeds_add_one_z_j_row_per_run_with_its_size_and_seed(report, cyclic_run
             return [r for r in csv.DictReader(handle) if r["run"].startswith("sweep/")]
 
     rows = seed_rows()
-    assert [r["run"] for r in rows] == ["sweep/seed-1_system-M0", "sweep/seed-2_system-M0"]
+    runs = ["sweep/seed-1_system-M0", "sweep/seed-2_system-M0"]
+    assert [r["run"] for r in rows] == [run for run in runs for _ in range(2)]
+    assert [r["quantity"] for r in rows[:2]] == ["rho_J, first compression",
+                                                 "Z_J, first compression"]
+    for rho_j, z_j in zip(rows[::2], rows[1::2], strict=True):
+        assert float(rho_j["ours"]) == pytest.approx(synthetic.density(synthetic.J_JAM), rel=1e-9)
+        assert float(z_j["ours"]) == pytest.approx(3.4, abs=1e-12)
+        assert float(z_j["paper"]) == 3.334 and rho_j["paper"] == ""
     for r in rows:
-        assert r["quantity"] == "Z_J, first compression" and r["system"] == "M0"
-        assert float(r["ours"]) == pytest.approx(3.4, abs=1e-12)
-        assert float(r["paper"]) == 3.334 and r["seed"] == "1"
+        assert r["system"] == "M0" and r["seed"] == "1"
         n = synthetic.N_RINGS
         assert r["size"] == f"{n} rings, {synthetic.N_MONOMERS} monomers"
     facts = json.loads((out / "facts.json").read_text())
@@ -228,3 +233,27 @@ def test_seeds_add_one_z_j_row_per_run_with_its_size_and_seed(report, cyclic_run
     run_script(monkeypatch, tmp_path / "none", "--out", out, "--keep", "--skip-analysis",
                "--seeds", copies)
     assert seed_rows() == rows
+
+
+def test_size_rows_give_each_ring_count_its_seed_mean_and_scatter():
+    size_rows = runpy.run_path(str(SCRIPT))["size_rows"]
+
+    def row(quantity, system, value, size, seed, run="r"):
+        return {"quantity": quantity, "system": system, "paper": "", "ours": value,
+                "run": run, "size": size, "seed": seed}
+
+    z, rho = "Z_J, first compression", "rho_J, first compression"
+    rows = [row(z, "P30", 3.0, "25 rings, 2590 monomers", 1, "main"),
+            row(z, "P30", 3.5, "25 rings, 2406 monomers", 2),
+            row(z, "P30", 2.9, "25 rings, 2590 monomers", 1, "sweep"),  # seed 1 again
+            row(z, "M0", 3.1, "100 rings, 10000 monomers", 1),
+            row(rho, "M0", 0.1, "100 rings, 10000 monomers", 1),
+            row(z, "K30", "", "", ""),  # not run
+            row("min dP, last cycle", "M0", -0.01, "25 rings, 2500 monomers", 1)]
+    out = size_rows(rows)
+    assert [(r["quantity"], r["system"], r["rings"], r["seeds"]) for r in out] == [
+        (rho, "M0", 100, 1), (z, "M0", 100, 1), (z, "P30", 25, 2)]
+    p30 = out[2]
+    assert p30["mean"] == pytest.approx(3.25) and p30["sd"] == pytest.approx(0.5 ** 0.5 / 2)
+    assert p30["values"] == "1:3;2:3.5" and p30["paper"] == 3.425
+    assert out[1]["sd"] != out[1]["sd"]  # one seed: NaN
