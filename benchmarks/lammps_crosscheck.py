@@ -199,10 +199,12 @@ def main(argv=None):
 
 
 def _value(text):
-    try:
-        return float(text)
-    except ValueError:
-        return text
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
 
 
 def _jamming(rows, who, p_j):

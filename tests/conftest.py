@@ -1,5 +1,7 @@
 """Shared fixtures: tiny assemblies and the LAMMPS reference vectors."""
 
+import ctypes
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +20,27 @@ def load_lammps_case(name):
         data["ring_sizes"], data["ring_K"], float(data["box_length"]), positions=data["positions"]
     )
     return assembly, data
+
+
+@pytest.fixture(scope="session")
+def lammps_module():
+    """The lammps module, with libmpi preloaded from this environment (or skip).
+
+    LAMMPS comes from PyPI (``pip install lammps mpich``, in the test extra); its MPI
+    library lives in the environment's ``lib`` folder, preloaded here so that no
+    ``LD_LIBRARY_PATH`` is needed.
+    """
+    for name in ("libmpi.so.12", "libmpi.so"):
+        candidate = Path(sys.prefix) / "lib" / name
+        if candidate.exists():
+            ctypes.CDLL(str(candidate), mode=ctypes.RTLD_GLOBAL)
+            break
+    module = pytest.importorskip("lammps")
+    try:
+        module.lammps(cmdargs=["-screen", "none", "-log", "none", "-nocite"]).close()
+    except OSError as err:  # pragma: no cover - a broken install
+        pytest.skip(f"lammps does not load: {err}")
+    return module
 
 
 @pytest.fixture(params=LAMMPS_CASES)

@@ -19,8 +19,6 @@ LAMMPS comes from PyPI (``pip install lammps mpich``); its MPI library lives in 
 environment's ``lib`` folder, which is preloaded here so no ``LD_LIBRARY_PATH`` is needed.
 """
 
-import ctypes
-import sys
 import textwrap
 from pathlib import Path
 
@@ -41,21 +39,6 @@ PROTOCOL = textwrap.dedent("""\
     output: {every: 1, turning_points: true}
     """)
 FTOL = 1e-7
-
-
-def _lammps():
-    """The lammps module, with libmpi preloaded from this environment (or skip)."""
-    for name in ("libmpi.so.12", "libmpi.so"):
-        candidate = Path(sys.prefix) / "lib" / name
-        if candidate.exists():
-            ctypes.CDLL(str(candidate), mode=ctypes.RTLD_GLOBAL)
-            break
-    module = pytest.importorskip("lammps")
-    try:
-        module.lammps(cmdargs=["-screen", "none", "-log", "none", "-nocite"]).close()
-    except OSError as err:  # pragma: no cover - a broken install
-        pytest.skip(f"lammps does not load: {err}")
-    return module
 
 
 class Lammps:
@@ -158,8 +141,8 @@ class Lammps:
 
 
 @pytest.fixture(scope="module")
-def step(tmp_path_factory):
-    module = _lammps()
+def step(tmp_path_factory, lammps_module):
+    module = lammps_module
     tmp = tmp_path_factory.mktemp("lammps_step")
     (tmp / "p.yaml").write_text(PROTOCOL)
     assert main(["run", str(tmp / "p.yaml"), "--out", str(tmp / "run")]) == 0
