@@ -5,7 +5,8 @@ analysed first (``openmm-rings analyze RUN``: its ``analysis/branches.csv`` and
 ``analysis/jamming.csv``): one CSV row per run with rho_J, the jamming step's P, Z_J
 with and without rattlers (2-core), rho_b from the chi_a rule, the B maximum, the
 number of steps and the minimizer's wall time; P interpolated at common densities
-(``--densities``, linear in ln rho between the steps); and a figure of P(rho).
+(``--densities``, linear in ln rho between the steps; NaN outside the steps run); and a
+figure of P(rho).
 
 An input may also be the CSV of ``benchmarks/lammps_crosscheck.py`` (LAMMPS on the same
 start and boxes): its row is computed from the LAMMPS columns by the same functions
@@ -43,8 +44,9 @@ def row(run, label, densities):
     rho, pressure = obs["rho"][first], obs["P"][first]
     out = {"run": label, "steps": int(branches[0]["steps"]),
            "rho_J": float(branches[0]["rho_J"]), "P_J": float(jamming[0]["P"]),
-           "Z_J": float(branches[0]["Z_J"]), "Z_J_no_rattlers": float(jamming[0]["Z_2"]),
-           "rattlers": int(jamming[0]["rattlers_2"]), "rho_b": float(branches[0]["rho_b"]),
+           "Z_J": float(branches[0]["Z_J"]), "Z_J_no_rattlers": _float(jamming[0]["Z_2"]),
+           "rattlers": int(_float(jamming[0]["rattlers_2"], -1)),
+           "rho_b": float(branches[0]["rho_b"]),
            "rho_B_max": float(branches[0]["rho_B_max"]),
            "wall_s": float(np.sum(obs["wall_s"][first])),
            "solves": int(np.sum(obs["newton_solves"][first])), "iterations": 0}
@@ -74,9 +76,14 @@ def lammps_row(path, label, densities):
     return _with_pressures(out, rho, pressure, densities)
 
 
+def _float(text, missing=float("nan")):
+    """A CSV cell as a float; ``missing`` for an empty one (no frame kept at rho_J)."""
+    return float(text) if text != "" else missing
+
+
 def _with_pressures(out, rho, pressure, densities):
     for d in densities:
-        out[f"P({d:g})"] = float(np.interp(np.log(d), np.log(rho), pressure))
+        out[f"P({d:g})"] = float(np.interp(np.log(d), np.log(rho), pressure, np.nan, np.nan))
     return out, (rho, pressure)
 
 
