@@ -1,13 +1,15 @@
 """Cost of the trust-region stage per factorization, on the steps after a run's checkpoint.
 
 Loads ``checkpoint.npz`` of a run directory, compresses it by one affine step of the
-run's alpha, and runs :class:`openmm_rings.minimize.trust.TrustRegionNewton` for a fixed
+run's alpha (``--decompress``: 1 / alpha), and runs
+:class:`openmm_rings.minimize.trust.TrustRegionNewton` for a fixed
 number of solves, printing the wall time and the |F| reached (the same numbers for two
 versions of the code mean the same arithmetic). With ``--steps K`` it instead minimizes
 K consecutive steps with the run's own :class:`openmm_rings.minimize.Minimizer` (the
 whole pipeline: trust stage, the device phase where it stalls, certificate), one line
-per step. Run it once per code version in the same session to compare, e.g. with the
-committed 100-ring checkpoint:
+per step, on the run's own boxes (``observables.csv``) where it recorded the step, so
+that the same code repeats the run's steps exactly. Run it once per code version in the
+same session to compare, e.g. with the committed 100-ring checkpoint:
 
     python benchmarks/bench_trust_solves.py docs/reproduction/live/fig2_cycles_M0_100rings \
         --solves 300
@@ -21,6 +23,7 @@ import time
 
 import numpy as np
 
+from openmm_rings.io import read_observables
 from openmm_rings.minimize import Minimizer
 from openmm_rings.minimize.trust import TrustRegionNewton
 from openmm_rings.protocol.prepare import build_assembly
@@ -34,6 +37,8 @@ def main(argv=None):
     parser.add_argument("--solves", type=int, default=300, help="factorizations to spend")
     parser.add_argument("--steps", type=int, default=0,
                         help="minimize this many steps with the run's whole pipeline instead")
+    parser.add_argument("--decompress", action="store_true",
+                        help="step the box by 1 / alpha (a decompression leg), not alpha")
     args = parser.parse_args(argv)
     run = RunDirectory(args.run)
     checkpoint = np.load(f"{args.run}/checkpoint.npz")
@@ -41,6 +46,8 @@ def main(argv=None):
     assembly = build_assembly(run.protocol)
     step, box = int(cursor["step"]), float(cursor["box_length"])
     alpha = float(run.protocol["step"]["alpha"])
+    if args.decompress:
+        alpha = 1.0 / alpha
     if args.steps:
         _chain(run, assembly, checkpoint["positions"], step, box, alpha, args.steps)
         return
@@ -57,13 +64,15 @@ def main(argv=None):
 
 
 def _chain(run, assembly, positions, step, box, alpha, steps):
-    """Minimize ``steps`` affine steps of ``alpha`` from the checkpoint, as the run would."""
+    """Minimize ``steps`` steps of box factor ``alpha`` from the checkpoint, as the run would."""
     minimizer = Minimizer(assembly, **run.protocol["step"]["minimizer"])
     ftol = float(run.protocol["step"]["ftol"])
     print(f"{assembly.n_monomers} monomers from the checkpoint of step {step}; "
           f"{minimizer.describe()}")
+    table = read_observables(run.path / "observables.csv")  # past the checkpoint too
+    recorded = dict(zip(table["step"].tolist(), table["L"].tolist(), strict=True))
     for k in range(step + 1, step + 1 + steps):
-        new_box = box * alpha
+        new_box = recorded.get(k, box * alpha)  # the run's own box where it has one
         result = minimizer.minimize(_remapped(run, assembly, positions, box, new_box),
                                     new_box, ftol)
         print(f"step {k}: {result.method} solves {result.newton_solves} device iterations "
