@@ -45,7 +45,7 @@ def row(run, label, densities):
     out = {"run": label, "steps": int(branches[0]["steps"]),
            "rho_J": float(branches[0]["rho_J"]), "P_J": float(jamming[0]["P"]),
            "Z_J": float(branches[0]["Z_J"]), "Z_J_no_rattlers": _float(jamming[0]["Z_2"]),
-           "rattlers": int(_float(jamming[0]["rattlers_2"], -1)),
+           "rattlers": _count(_float(jamming[0]["rattlers_2"])),
            "rho_b": float(branches[0]["rho_b"]),
            "rho_B_max": float(branches[0]["rho_B_max"]),
            "wall_s": float(np.sum(obs["wall_s"][first])),
@@ -56,7 +56,7 @@ def row(run, label, densities):
 def lammps_row(path, label, densities):
     """The comparison row of a ``benchmarks/lammps_crosscheck.py`` CSV (its LAMMPS columns)."""
     table = list(csv.DictReader(open(path)))
-    column = {k: np.array([float(r[k] or "nan") for r in table])
+    column = {k: np.array([_float(r[k]) for r in table])
               for k in ("rho", "P_lammps", "Z_lammps", "Z_2_lammps", "rattlers_lammps",
                         "chi_a_lammps", "wall_s_lammps", "iterations_lammps")}
     rho, pressure = column["rho"], column["P_lammps"]
@@ -67,7 +67,7 @@ def lammps_row(path, label, densities):
            "P_J": float(pressure[k]) if k is not None else float("nan"),
            "Z_J": z_at_jamming(rho, pressure, column["Z_lammps"], JAMMING_PRESSURE),
            "Z_J_no_rattlers": float(column["Z_2_lammps"][k]) if k is not None else float("nan"),
-           "rattlers": int(column["rattlers_lammps"][k]) if k is not None else -1,
+           "rattlers": _count(column["rattlers_lammps"][k]) if k is not None else -1,
            "rho_b": buckling_density(rho, column["chi_a_lammps"],
                                      rho_j if np.isfinite(rho_j) else None),
            "rho_B_max": float(rho[np.argmax(modulus)]),
@@ -76,9 +76,15 @@ def lammps_row(path, label, densities):
     return _with_pressures(out, rho, pressure, densities)
 
 
-def _float(text, missing=float("nan")):
-    """A CSV cell as a float; ``missing`` for an empty one (no frame kept at rho_J)."""
-    return float(text) if text != "" else missing
+def _float(text):
+    """A CSV cell as a float; NaN for an empty one (no frame kept at rho_J, or a column
+    an older cross-check did not write)."""
+    return float(text) if text != "" else float("nan")
+
+
+def _count(value):
+    """A rattler count read as a float; -1 where the cell was empty (NaN)."""
+    return int(value) if np.isfinite(value) else -1
 
 
 def _with_pressures(out, rho, pressure, densities):
