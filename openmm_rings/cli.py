@@ -91,9 +91,19 @@ def _validate(args):
             f"--from {args.source}: shares {shared} of the {counted} steps its checkpoint "
             f"counts; possible starts: {steps}. "
             f"A fork starts at step {plan.point.step}, "
-            f"{run.total_steps - plan.point.step} steps or fewer to go."
+            f"{_to_go(run.total_steps, plan.point.step, plan.point.cursor)}."
         )
     return 0
+
+
+def _to_go(total, step, cursor):
+    """What a fork at ``step`` leaves to run, from its schedule cursor (a dict)."""
+    if not cursor["done"]:
+        return f"{total - step} steps or fewer to go"
+    reached = [f"after {c} cycles of schedule[{item}]"
+               for item, c in cursor["converged_cycles"].items() if c > 0]
+    why = f" (limit cycle reached {', '.join(reached)})" if reached else ""
+    return f"the schedule ends there{why}, nothing to run"
 
 
 def _schedule_lines(run):
@@ -144,10 +154,14 @@ def _run(args):
     if args.source is not None:
         run = fork(args.protocol, args.out, args.source, args.at_step, platform=args.platform)
         _report_platform(run)
+        from openmm_rings.io import load_checkpoint
+        from openmm_rings.io.layout import CHECKPOINT_FILE
+
         origin = run.forked_from
+        _, meta = load_checkpoint(run.directory / CHECKPOINT_FILE)
         print(
             f"{args.out}: forked from {args.source} at step {origin['step']}; "
-            f"{run.total_steps - origin['step']} steps or fewer to go"
+            f"{_to_go(run.total_steps, origin['step'], meta['cursor'])}"
         )
     else:
         run = Run.open(args.protocol, args.out, resume=args.resume, platform=args.platform)

@@ -7,6 +7,7 @@ initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 100.0}
 step: {alpha: 0.9995, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000, fallback: cg}}
 schedule:
   - {to: 0.108}
-  - until: {probes: [0.11, 0.12, 0.13], tolerance: 1.0e-4, max_cycles: 100}
+  - until: {probes: [0.11, 0.12, 0.13], tolerance: 2.5e-3, reference_rings: 100, consecutive: 4,
+           max_cycles: 100}
     legs: [{to: 0.133}, {to: 0.108}]
 output: {every: 0, densities: [0.110, 0.1317], turning_points: true, checkpoint_every: 50}

@@ -79,7 +79,7 @@ class Run(RunFiles):
         self.grid = DensityGrid(
             self.assembly.n_monomers, self.assembly.box_length, protocol["step"]["alpha"]
         )
-        self.schedule = Schedule(protocol["schedule"], self.grid)
+        self.schedule = Schedule(protocol["schedule"], self.grid, self.assembly.topology.n_rings)
         try:
             self.total_steps = self.schedule.count_steps(self.assembly.box_length)
         except ValueError as err:

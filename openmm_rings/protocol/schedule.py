@@ -184,11 +184,39 @@ class Schedule:
     items : list of dict
         The resolved ``schedule`` section (legs ``{"to": rho}`` and blocks).
     grid : DensityGrid
+    n_rings : int, optional
+        Rings in the assembly: an ``until`` tolerance stated for ``reference_rings``
+        rings is scaled to it (:meth:`tolerance`).
     """
 
-    def __init__(self, items, grid):
+    def __init__(self, items, grid, n_rings=None):
         self.items = items
         self.grid = grid
+        self.n_rings = n_rings
+
+    def tolerance(self, rule):
+        """The pressure tolerance an ``until`` rule applies to this assembly.
+
+        Pressure at a probe density moves from cycle to cycle by the sum of the
+        rearrangements a cycle holds. Their number grows as the number of rings n and
+        each moves P by ~1/n, so the change falls as 1/sqrt(n): a tolerance stated for
+        ``reference_rings`` rings applies as ``tolerance * sqrt(reference_rings / n)``.
+        Without ``reference_rings`` (or without n) it applies as given.
+
+        Parameters
+        ----------
+        rule : dict
+            A resolved ``until`` mapping.
+
+        Returns
+        -------
+        float
+            Reduced pressure.
+        """
+        reference = rule.get("reference_rings")
+        if reference is None or self.n_rings is None:
+            return rule["tolerance"]
+        return rule["tolerance"] * math.sqrt(reference / self.n_rings)
 
     def start(self):
         """A cursor at the beginning, at the grid origin."""
@@ -295,17 +323,25 @@ class Schedule:
 
     def _limit_cycle_reached(self, cursor, item):
         rule = item["until"]
-        now = cursor.probes.get(str(cursor.repetition), {})
-        before = cursor.probes.get(str(cursor.repetition - 1))
-        if before is not None and now and set(now) == set(before):
-            change = max(abs(now[k] - before[k]) for k in now)
-            if change < rule["tolerance"]:
-                cursor.converged_cycles[str(cursor.item)] = cursor.repetition + 1
-                return True
+        if all(
+            self._probe_change(cursor, cursor.repetition - k) < self.tolerance(rule)
+            for k in range(rule.get("consecutive", 1))
+        ):
+            cursor.converged_cycles[str(cursor.item)] = cursor.repetition + 1
+            return True
         if cursor.repetition + 1 >= rule["max_cycles"]:
             cursor.converged_cycles[str(cursor.item)] = -1
             return True
         return False
+
+    @staticmethod
+    def _probe_change(cursor, repetition):
+        """Largest change of P at the probes from ``repetition - 1`` to it (inf if unknown)."""
+        now = cursor.probes.get(str(repetition), {})
+        before = cursor.probes.get(str(repetition - 1))
+        if before is None or not now or set(now) != set(before):
+            return math.inf
+        return max(abs(now[k] - before[k]) for k in now)
 
     def leg_plan(self, box_length):
         """Every leg as walked from a starting box (``until`` blocks at ``max_cycles``).

@@ -26,8 +26,12 @@ MAX_DENSITY = 1.0
 
 REMAP_MODES = ("affine", "centers")
 
-DEFAULT_CYCLE_TOLERANCE = 1e-4
-"""Limit-cycle criterion: largest change of P at the probes between consecutive cycles."""
+DEFAULT_CYCLE_TOLERANCE = 2.5e-3
+"""Limit-cycle criterion: largest change of P at the probes between consecutive cycles,
+at :data:`DEFAULT_REFERENCE_RINGS` rings (docs/reproduction.md, "The limit-cycle rule")."""
+
+DEFAULT_REFERENCE_RINGS = 100
+"""Ring count at which :data:`DEFAULT_CYCLE_TOLERANCE` holds; it scales as 1/sqrt(rings)."""
 
 DEFAULT_MAX_CYCLES = 100
 
@@ -243,7 +247,9 @@ def _block(raw, path):
 def _until(raw, path):
     if not isinstance(raw, dict):
         raise ParameterError(path, "must be a mapping {probes, tolerance, max_cycles}")
-    _reject_unknown(raw, ("probes", "tolerance", "max_cycles"), path)
+    _reject_unknown(
+        raw, ("probes", "tolerance", "max_cycles", "consecutive", "reference_rings"), path
+    )
     probes = raw.get("probes")
     if not isinstance(probes, list) or not probes:
         raise ParameterError(f"{path}.probes", "must be a non-empty list of densities")
@@ -253,10 +259,22 @@ def _until(raw, path):
     max_cycles = _Field(int, None, lambda x: x >= 2, ">= 2").validate(
         raw.get("max_cycles"), f"{path}.max_cycles"
     )
+    max_cycles = DEFAULT_MAX_CYCLES if max_cycles is None else max_cycles
+    consecutive = _Field(
+        int, None, lambda x: 1 <= x < max_cycles, f">= 1 and < max_cycles ({max_cycles})"
+    ).validate(raw.get("consecutive"), f"{path}.consecutive")
+    reference = _Field(int, None, lambda x: x >= 1, ">= 1").validate(
+        raw.get("reference_rings"), f"{path}.reference_rings"
+    )
+    if tolerance is None:
+        tolerance = DEFAULT_CYCLE_TOLERANCE
+        reference = DEFAULT_REFERENCE_RINGS if reference is None else reference
     return {
         "probes": [_DENSITY.validate(p, f"{path}.probes[{j}]") for j, p in enumerate(probes)],
-        "tolerance": DEFAULT_CYCLE_TOLERANCE if tolerance is None else tolerance,
-        "max_cycles": DEFAULT_MAX_CYCLES if max_cycles is None else max_cycles,
+        "tolerance": tolerance,
+        "max_cycles": max_cycles,
+        "consecutive": 1 if consecutive is None else consecutive,
+        "reference_rings": reference,
     }
 
 

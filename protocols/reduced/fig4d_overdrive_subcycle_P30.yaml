@@ -6,7 +6,7 @@ system: {parameter_set: P30, n_rings: 25, seed: 1}
 initial: {packing_fraction: 0.68, temperature: 1.0, equilibration_time: 20.0}
 step: {alpha: 0.99, remap: affine, ftol: 1.0e-7, minimizer: {max_iterations: 400000, fallback: cg}}
 schedule:
-  - until: {probes: [0.095, 0.105, 0.115], tolerance: 1.0e-4, max_cycles: 2}
+  - until: {probes: [0.095, 0.105, 0.115], tolerance: 2.5e-3, reference_rings: 100, max_cycles: 2}
     legs: [{to: 0.12}, {to: 0.085}]
   - repeat: 1
     legs: [{to: 0.14}, {to: 0.085}, {to: 0.11}, {to: 0.085}]

@@ -150,3 +150,33 @@ def test_validate_from_lists_the_fork_points_and_writes_nothing(runs, tmp_path, 
     assert f"A fork starts at step {shared}," in out
     assert main(argv + ["--at-step", "3"]) == 2
     assert list(tmp_path.iterdir()) == [] and list(runs.glob(".*fork-partial")) == []
+
+
+def test_a_fork_into_a_looser_limit_cycle_rule_ends_where_that_rule_stops(tmp_path, capsys):
+    """Cycled to max_cycles under a tolerance nothing meets, then forked into one every
+    cycle meets: the fork replays the rule on the recorded probes, ends after the block's
+    second cycle (the first comparison) and is a finished run whose status records it."""
+    strict = TINY.replace(
+        "  - repeat: 2\n",
+        "  - until: {probes: [0.55], tolerance: 1.0e-300, max_cycles: 3}\n",
+    )
+    loose = strict.replace("tolerance: 1.0e-300", "tolerance: 10.0")
+    (tmp_path / "strict.yaml").write_text(strict)
+    (tmp_path / "loose.yaml").write_text(loose)
+    assert main(["run", str(tmp_path / "strict.yaml"), "--out", str(tmp_path / "source")]) == 0
+    assert main(["run", str(tmp_path / "loose.yaml"), "--out", str(tmp_path / "whole")]) == 0
+    capsys.readouterr()
+    argv = ["run", str(tmp_path / "loose.yaml"), "--out", str(tmp_path / "fork"),
+            "--from", str(tmp_path / "source")]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "the schedule ends there (limit cycle reached after 2 cycles of schedule[1])" in out
+    source = json.loads((tmp_path / "source" / "status.json").read_text())
+    status = json.loads((tmp_path / "fork" / "status.json").read_text())
+    assert source["limit_cycles"] == {"1": -1}
+    assert status["status"] == "done" and status["limit_cycles"] == {"1": 2}
+    assert status["steps"] < source["steps"]
+    forked = read_observables(tmp_path / "fork" / "observables.csv")
+    whole = read_observables(tmp_path / "whole" / "observables.csv")
+    for column in COMPARED:
+        np.testing.assert_array_equal(forked[column], whole[column], err_msg=column)

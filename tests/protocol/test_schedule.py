@@ -9,15 +9,18 @@ from openmm_rings.protocol.schedule import DensityGrid, Schedule
 N, L0, ALPHA = 1000, 100.0, 0.99
 
 
-def _walk(items, pressure=lambda length: 1.0 / length):
-    schedule = Schedule(items, DensityGrid(N, L0, ALPHA))
+def _walk(items, pressure=lambda length: 1.0 / length, n_rings=None, drift=None):
+    """Walk ``items`` to the end; P from ``pressure(L)``, plus on cycle c (1-based) the
+    sum of ``drift[:c]`` when given (the cycle-to-cycle change at every probe)."""
+    schedule = Schedule(items, DensityGrid(N, L0, ALPHA), n_rings)
     cursor = schedule.start()
     steps = []
     while not cursor.done:
         schedule.begin_step(cursor)
         length, ends = schedule.next_length(cursor)
         direction = schedule.direction(cursor)
-        schedule.record_step(cursor, length, pressure(length))
+        offset = sum(drift[: cursor.cycle]) if drift else 0.0
+        schedule.record_step(cursor, length, pressure(length) + offset)
         steps.append({"L": length, "ends": ends, "cycle": cursor.cycle, "dir": direction})
         if ends:
             schedule.finish_leg(cursor)
@@ -76,6 +79,44 @@ def test_until_block_gives_up_at_max_cycles():
     _, cursor, steps = _walk(items, pressure=lambda length: float(next(counter)))
     assert cursor.converged_cycles == {"0": -1}
     assert sum(s["ends"] for s in steps) == 6
+
+
+@pytest.mark.parametrize(
+    ("consecutive", "expected"),
+    # changes of P at the probe into cycles 2-10: 1e-2, 1e-5, 1e-2, 1e-5, 1e-2, 1e-5, 1e-2,
+    # then 1e-5 twice (cycles 9 and 10)
+    [(1, 3), (2, 10)],
+)
+def test_a_limit_cycle_needs_consecutive_quiet_cycles(consecutive, expected):
+    """One quiet cycle between noisy ones stops a ``consecutive: 1`` rule, not a
+    ``consecutive: 2`` one; that stops where two quiet changes follow each other."""
+    changes = [0.0, 1e-2, 1e-5, 1e-2, 1e-5, 1e-2, 1e-5, 1e-2, 1e-5, 1e-5, 1e-5]
+    items = [
+        {
+            "until": {"probes": [0.11], "tolerance": 1e-4, "max_cycles": 20,
+                      "consecutive": consecutive},
+            "legs": [{"to": 0.12}, {"to": 0.105}],
+        }
+    ]
+    _, cursor, _ = _walk(items, drift=changes)
+    assert cursor.converged_cycles == {"0": expected}
+
+
+@pytest.mark.parametrize(("n_rings", "stops"), [(100, True), (400, False), (None, True)])
+def test_the_tolerance_scales_as_one_over_sqrt_rings(n_rings, stops):
+    """A tolerance of 2e-3 stated for 100 rings is 1e-3 at 400: a change of 1.5e-3 per
+    cycle passes at 100 rings (and where the ring count is unknown) and not at 400."""
+    items = [
+        {
+            "until": {"probes": [0.11], "tolerance": 2e-3, "max_cycles": 4,
+                      "reference_rings": 100},
+            "legs": [{"to": 0.12}, {"to": 0.105}],
+        }
+    ]
+    schedule, cursor, _ = _walk(items, drift=[0.0] + [1.5e-3] * 5, n_rings=n_rings)
+    assert schedule.tolerance(items[0]["until"]) == pytest.approx(
+        2e-3 * math.sqrt(100 / (n_rings or 100)))
+    assert cursor.converged_cycles == {"0": 2 if stops else -1}
 
 
 def test_zero_length_leg_is_rejected():

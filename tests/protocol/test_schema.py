@@ -3,7 +3,11 @@
 import pytest
 
 from openmm_rings import ParameterError
-from openmm_rings.protocol.schema import DEFAULT_CYCLE_TOLERANCE, resolve
+from openmm_rings.protocol.schema import (
+    DEFAULT_CYCLE_TOLERANCE,
+    DEFAULT_REFERENCE_RINGS,
+    resolve,
+)
 
 MINIMAL = {"system": {"n_rings": 4, "mean_monomers": 12, "seed": 3}, "schedule": [{"to": 0.4}]}
 
@@ -47,7 +51,15 @@ def test_blocks_resolve_with_defaults():
     schedule = resolve(raw)["schedule"]
     assert schedule[1]["repeat"] == 3
     assert schedule[2]["until"]["tolerance"] == DEFAULT_CYCLE_TOLERANCE
+    assert schedule[2]["until"]["reference_rings"] == DEFAULT_REFERENCE_RINGS
     assert schedule[2]["until"]["max_cycles"] == 100
+    assert schedule[2]["until"]["consecutive"] == 1
+
+
+def test_a_tolerance_given_without_reference_rings_applies_as_given():
+    until = {"probes": [0.35], "tolerance": 1e-4}
+    raw = _with(schedule=[{"until": until, "legs": [{"to": 0.3}, {"to": 0.4}]}])
+    assert resolve(raw)["schedule"][0]["until"]["reference_rings"] is None
 
 
 def test_integers_are_accepted_as_numbers():
@@ -85,6 +97,16 @@ def test_integers_are_accepted_as_numbers():
         (
             _with(schedule=[{"until": {"probes": []}, "legs": [{"to": 0.2}]}]),
             "schedule[0].until.probes",
+        ),
+        (
+            _with(schedule=[{"until": {"probes": [0.2], "max_cycles": 3, "consecutive": 3},
+                             "legs": [{"to": 0.2}]}]),
+            "schedule[0].until.consecutive",
+        ),
+        (
+            _with(schedule=[{"until": {"probes": [0.2], "reference_rings": 0},
+                             "legs": [{"to": 0.2}]}]),
+            "schedule[0].until.reference_rings",
         ),
         ({"system": {"n_rings": 4}}, "schedule"),
     ],
