@@ -11,7 +11,7 @@ Modules: :mod:`.shape` (gyration tensor, asphericity, areas), :mod:`.contacts`
 (frame-to-frame comparisons), :mod:`.nonaffine` (D2min),
 :mod:`.curves` (per-step curves: B, rho_J, rho_b, hysteresis,
 branch differences), :mod:`.stress`
-(monomer pressure).
+(monomer and region pressure).
 """
 
 from ._common import NotComputedError
@@ -52,7 +52,12 @@ from .shape import (
     ring_centers,
     unwrap_rings,
 )
-from .stress import monomer_pressure, monomer_pressure_difference
+from .stress import (
+    grid_regions,
+    monomer_pressure,
+    monomer_pressure_difference,
+    region_pressure,
+)
 from .strobe import (
     StroboscopicSeries,
     asphericity_change,
@@ -94,8 +99,10 @@ __all__ = [
     "loop_area",
     "mean_contact_number",
     "mean_squared_displacement",
+    "grid_regions",
     "monomer_pressure",
     "monomer_pressure_difference",
+    "region_pressure",
     "orientation_change",
     "packing_fraction",
     "principal_directions",

@@ -1,4 +1,4 @@
-"""Monomer-level pressure from the per-monomer virial (SPEC section 6).
+"""Monomer-level and region pressure from the per-monomer virial (SPEC section 6).
 
 W_m is monomer m's share of the virial W (half of each pair term r_ij . F_ij it takes
 part in, a third of each angle's virial; the LAMMPS ``compute stress/atom``
@@ -59,3 +59,64 @@ def monomer_pressure_difference(pressure_a, pressure_b):
     if first.ndim != 1 or first.shape != second.shape:
         raise ValueError(f"pressures must both have shape (N,), got {first.shape}, {second.shape}")
     return second - first
+
+
+def grid_regions(centers, box_length, cells):
+    """Label each ring by the cell of a ``cells`` x ``cells`` grid that holds its centre.
+
+    The grid divides the box into equal squares in fractional coordinates, so under an
+    affine compression a ring keeps its cell unless it moves relative to the box.
+
+    Parameters
+    ----------
+    centers : array_like, shape (n_rings, 2)
+        Ring centres (reduced units), any image.
+    box_length : float
+        Side L of the square box.
+    cells : int
+        Cells per side (>= 1).
+
+    Returns
+    -------
+    ndarray of int, shape (n_rings,)
+        Cell index ``i + cells * j`` in [0, cells^2).
+    """
+    if int(cells) != cells or cells < 1:
+        raise ValueError(f"cells must be an integer >= 1, got {cells!r}")
+    cells = int(cells)
+    xy = np.asarray(centers, dtype=np.float64)[:, :2]
+    fractional = np.mod(xy / as_box_length(box_length), 1.0)
+    index = np.minimum((fractional * cells).astype(int), cells - 1)
+    return index[:, 0] + cells * index[:, 1]
+
+
+def region_pressure(monomer_pressures, labels, n_regions):
+    """Pressure of each region: the mean P_m over the monomers it holds.
+
+    With P_m = W_m / (2 A / N) this is the region's virial over twice its share of the
+    area (A N_r / N), so the regions' pressures weighted by their monomer counts average
+    to the global P.
+
+    Parameters
+    ----------
+    monomer_pressures : array_like, shape (N,)
+        P_m of each monomer (:func:`monomer_pressure`).
+    labels : array_like of int, shape (N,)
+        Region of each monomer, in [0, n_regions).
+    n_regions : int
+
+    Returns
+    -------
+    pressure : ndarray, shape (n_regions,)
+        NaN for a region with no monomer.
+    counts : ndarray of int, shape (n_regions,)
+        Monomers per region.
+    """
+    values = np.asarray(monomer_pressures, dtype=np.float64)
+    labels = np.asarray(labels)
+    if labels.shape != values.shape:
+        raise ValueError(f"labels must have shape {values.shape}, got {labels.shape}")
+    counts = np.bincount(labels, minlength=n_regions)
+    sums = np.bincount(labels, weights=values, minlength=n_regions)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan), counts

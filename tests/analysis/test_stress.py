@@ -1,11 +1,17 @@
-"""Monomer pressure: its mean is the global virial pressure P = W / (2 A)."""
+"""Monomer pressure: its mean is the global virial pressure P = W / (2 A); region
+pressures average to it too."""
 
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from openmm_rings.analysis import monomer_pressure, monomer_pressure_difference
+from openmm_rings.analysis import (
+    grid_regions,
+    monomer_pressure,
+    monomer_pressure_difference,
+    region_pressure,
+)
 
 
 @pytest.fixture
@@ -55,3 +61,32 @@ def test_lammps_per_atom_virial_gives_the_lammps_pressure(case):
     data = np.load(Path(__file__).parents[1] / "data" / "lammps" / f"{case}.npz")
     pressure = monomer_pressure(data["monomer_virial"], float(data["box_length"]))
     assert pressure.mean() == pytest.approx(float(data["pressure"]), rel=1e-12)
+
+
+def test_region_pressures_weighted_by_monomers_average_to_the_global_pressure(virial):
+    # tolerance: 1e-12 relative
+    box_length = 223.6
+    pressure = monomer_pressure(virial, box_length)
+    labels = np.random.default_rng(3).integers(0, 7, virial.size)
+    regions, counts = region_pressure(pressure, labels, 9)
+    assert counts.sum() == virial.size and np.all(counts[7:] == 0)
+    assert np.all(np.isnan(regions[7:]))
+    assert np.sum(regions[:7] * counts[:7]) / virial.size == pytest.approx(pressure.mean(),
+                                                                           rel=1e-12)
+    # a region's pressure is its virial over twice its share of the area, A N_r / N
+    area = box_length**2 * counts[2] / virial.size
+    assert regions[2] == pytest.approx(virial[labels == 2].sum() / (2.0 * area), rel=1e-12)
+    whole, _ = region_pressure(pressure, np.zeros(virial.size, dtype=int), 1)
+    assert whole[0] == pytest.approx(pressure.mean(), rel=1e-12)
+
+
+def test_grid_regions_label_cells_in_fractional_coordinates():
+    box_length = 10.0
+    centers = np.array([[0.5, 0.5], [9.9, 0.1], [0.1, 9.9], [5.0, 5.0], [-0.5, 10.5], [4.99, 0.0]])
+    np.testing.assert_array_equal(grid_regions(centers, box_length, 2), [0, 1, 2, 3, 1, 0])
+    np.testing.assert_array_equal(grid_regions(centers, box_length, 1), np.zeros(6))
+    # the same fractional positions in a compressed box keep their cells
+    np.testing.assert_array_equal(grid_regions(centers * 0.9, box_length * 0.9, 3),
+                                  grid_regions(centers, box_length, 3))
+    with pytest.raises(ValueError, match="cells"):
+        grid_regions(centers, box_length, 0)
