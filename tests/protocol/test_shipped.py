@@ -46,3 +46,14 @@ def test_the_readme_shows_the_shipped_quickstart():
     block = readme.split("\n```yaml\nname: quickstart\n", 1)[1].split("\n```", 1)[0]
     shown = yaml.safe_load("name: quickstart\n" + block)
     assert shown == yaml.safe_load((PROTOCOLS / "quickstart.yaml").read_text())
+
+
+@pytest.mark.parametrize("path", PAPER, ids=lambda p: str(p.relative_to(PROTOCOLS)))
+def test_paper_protocols_scale_the_limit_cycle_tolerance_with_size(path):
+    # docs/reproduction.md, "The limit-cycle rule": 2.5e-3 at 100 rings, as 1/sqrt(n), on
+    # 4 consecutive cycles wherever more than 4 cycles are allowed.
+    for item in load_protocol(path)["schedule"]:
+        if "until" in item:
+            rule = item["until"]
+            assert rule["tolerance"] == 2.5e-3 and rule["reference_rings"] == 100
+            assert rule["consecutive"] == (4 if rule["max_cycles"] > 4 else 1)
