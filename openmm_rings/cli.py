@@ -130,7 +130,12 @@ def _schedule_lines(run):
         if "repeat" in item:
             label += f" (repeat {item['repeat']})"
         elif "until" in item:
-            label += f" (until a limit cycle, at most {item['until']['max_cycles']} cycles)"
+            rule = item["until"]
+            label += (
+                f" (until a limit cycle: P at the probes changes by less than "
+                f"{run.schedule.tolerance(rule):.3g} on {rule['consecutive']} consecutive "
+                f"cycle(s), at most {rule['max_cycles']} cycles)"
+            )
         if len(first) < len(legs):
             text += f"; {sum(leg['steps'] for leg in legs)} steps in all"
         lines.append(f"  {label}: {text}")
