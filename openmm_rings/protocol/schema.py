@@ -33,6 +33,12 @@ at :data:`DEFAULT_REFERENCE_RINGS` rings (docs/reproduction.md, "The limit-cycle
 DEFAULT_REFERENCE_RINGS = 100
 """Ring count at which :data:`DEFAULT_CYCLE_TOLERANCE` holds; it scales as 1/sqrt(rings)."""
 
+DEFAULT_CONSECUTIVE = 4
+"""Consecutive cycles the default tolerance must hold on (fewer if max_cycles is smaller).
+
+A rule that sets its own ``tolerance`` gets 1 consecutive cycle unless it says otherwise
+(the rule as it was before ``consecutive`` existed, so older runs resume unchanged)."""
+
 DEFAULT_MAX_CYCLES = 100
 
 _NUMBER = (int, float)
@@ -269,6 +275,8 @@ def _until(raw, path):
     if tolerance is None:
         tolerance = DEFAULT_CYCLE_TOLERANCE
         reference = DEFAULT_REFERENCE_RINGS if reference is None else reference
+        if consecutive is None:
+            consecutive = min(DEFAULT_CONSECUTIVE, max_cycles - 1)
     return {
         "probes": [_DENSITY.validate(p, f"{path}.probes[{j}]") for j, p in enumerate(probes)],
         "tolerance": tolerance,

@@ -4,6 +4,7 @@ import pytest
 
 from openmm_rings import ParameterError
 from openmm_rings.protocol.schema import (
+    DEFAULT_CONSECUTIVE,
     DEFAULT_CYCLE_TOLERANCE,
     DEFAULT_REFERENCE_RINGS,
     resolve,
@@ -53,13 +54,18 @@ def test_blocks_resolve_with_defaults():
     assert schedule[2]["until"]["tolerance"] == DEFAULT_CYCLE_TOLERANCE
     assert schedule[2]["until"]["reference_rings"] == DEFAULT_REFERENCE_RINGS
     assert schedule[2]["until"]["max_cycles"] == 100
-    assert schedule[2]["until"]["consecutive"] == 1
+    assert schedule[2]["until"]["consecutive"] == DEFAULT_CONSECUTIVE
 
 
-def test_a_tolerance_given_without_reference_rings_applies_as_given():
+def test_a_tolerance_given_without_reference_rings_applies_as_given_on_one_cycle():
     until = {"probes": [0.35], "tolerance": 1e-4}
     raw = _with(schedule=[{"until": until, "legs": [{"to": 0.3}, {"to": 0.4}]}])
-    assert resolve(raw)["schedule"][0]["until"]["reference_rings"] is None
+    rule = resolve(raw)["schedule"][0]["until"]
+    assert rule["reference_rings"] is None and rule["consecutive"] == 1
+    # the default rule needs fewer consecutive cycles when max_cycles leaves no room
+    short = {"probes": [0.35], "max_cycles": 3}
+    raw = _with(schedule=[{"until": short, "legs": [{"to": 0.3}, {"to": 0.4}]}])
+    assert resolve(raw)["schedule"][0]["until"]["consecutive"] == 2
 
 
 def test_integers_are_accepted_as_numbers():
