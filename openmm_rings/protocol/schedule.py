@@ -200,8 +200,11 @@ class Schedule:
         Pressure at a probe density moves from cycle to cycle by the sum of the
         rearrangements a cycle holds. Their number grows as the number of rings n and
         each moves P by ~1/n, so the change falls as 1/sqrt(n): a tolerance stated for
-        ``reference_rings`` rings applies as ``tolerance * sqrt(reference_rings / n)``.
-        Without ``reference_rings`` (or without n) it applies as given.
+        ``reference_rings`` rings applies as ``tolerance * sqrt(reference_rings / n)``
+        for n >= ``reference_rings``. It is not loosened for smaller n: there the change
+        is collective, not a sum of local events, and a looser tolerance stopped a
+        25-ring run while its network still rearranged (docs/reproduction.md, "The
+        limit-cycle rule"). Without ``reference_rings`` (or without n) it applies as given.
 
         Parameters
         ----------
@@ -216,7 +219,7 @@ class Schedule:
         reference = rule.get("reference_rings")
         if reference is None or self.n_rings is None:
             return rule["tolerance"]
-        return rule["tolerance"] * math.sqrt(reference / self.n_rings)
+        return rule["tolerance"] * math.sqrt(reference / max(self.n_rings, reference))
 
     def start(self):
         """A cursor at the beginning, at the grid origin."""

@@ -31,7 +31,8 @@ DEFAULT_CYCLE_TOLERANCE = 2.5e-3
 at :data:`DEFAULT_REFERENCE_RINGS` rings (docs/reproduction.md, "The limit-cycle rule")."""
 
 DEFAULT_REFERENCE_RINGS = 100
-"""Ring count at which :data:`DEFAULT_CYCLE_TOLERANCE` holds; it scales as 1/sqrt(rings)."""
+"""Ring count at which :data:`DEFAULT_CYCLE_TOLERANCE` holds; above it the tolerance falls
+as 1/sqrt(rings), below it stays (:meth:`.Schedule.tolerance`)."""
 
 DEFAULT_CONSECUTIVE = 4
 """Consecutive cycles the default tolerance must hold on (fewer if max_cycles is smaller).

@@ -6,8 +6,8 @@
 # both legs) changes by less than the tolerance on 4 consecutive cycles. The asymptotic
 # cycle is not an exact repeat (the paper's f_b 0.1-0.6 % and dL^2 > 0): each cycle holds
 # rearrangements whose number grows as n and each moves P by ~1/n, so the change falls as
-# 1/sqrt(n) and the tolerance, 2.5e-3 at 100 rings, scales as sqrt(100 / n_rings)
-# (reference_rings). Measured at 100 rings: after the defect count settles (cycle 8) P at the
+# 1/sqrt(n) and the tolerance, 2.5e-3 at 100 rings, scales as sqrt(100 / n_rings) above
+# 100 rings (reference_rings; not loosened below: at 25 rings the change is collective). Measured at 100 rings: after the defect count settles (cycle 8) P at the
 # probes moves by 4.8e-4 to 2.2e-3 a cycle, median 1.4e-3; the 1e-4 first used here (one
 # rearrangement) was never met. 4 consecutive cycles, because quiet single cycles occur in
 # the transient (cycle 6: 9e-4, while the defects still annealed); with 4 the stopping

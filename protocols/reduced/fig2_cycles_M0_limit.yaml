@@ -1,6 +1,6 @@
 # Fig. 2 to the limit cycle: fig2_cycles_M0 with the cap on cycles raised from 2 to 60, so
-# that the until rule (P at four densities changes by less than 5e-3 between cycles, 2.5e-3
-# scaled from 100 to 25 rings as 1/sqrt(n), on 4 consecutive cycles) ends it.
+# that the until rule (P at four densities changes by less than 2.5e-3 between cycles, on 4
+# consecutive cycles; the 100-ring tolerance is not loosened at 25 rings) ends it.
 # reduced size (25 rings, alpha = 0.99), about 20 min per cycle on one core after the first:
 # many hours, over several sessions. Its first two cycles are fig2_cycles_M0's, so start
 # it from that run: openmm-rings run THIS --out DIR --from runs/reduced/fig2_cycles_M0

@@ -1,9 +1,9 @@
 # Fig. 2 to the limit cycle at 25 rings with the 100-ring protocol's step (alpha = 0.998)
 # and frames: protocols/100rings/fig2_cycles_M0.yaml at a quarter of the rings, so that the
-# limit-cycle rule (2.5e-3 at 100 rings, x sqrt(100 / 25) = 5e-3 here, on 4 consecutive
-# cycles) and the cycle-to-cycle pressure noise (analysis/pressure_noise.py) can be
-# compared between the two sizes on one protocol (docs/reproduction.md, "The limit-cycle
-# rule"). Seed 1: the preparation of every 25-ring M0 run. ~195 steps a cycle; minutes a
+# limit-cycle rule (2.5e-3 at 100 rings on 4 consecutive cycles; when run, the code scaled
+# it to 5e-3 at 25 rings, which it no longer does) and the cycle-to-cycle pressure noise
+# (analysis/pressure_noise.py) can be compared between the two sizes on one protocol
+# (docs/reproduction.md, "The limit-cycle rule"). Seed 1: the preparation of every 25-ring M0 run. ~195 steps a cycle; minutes a
 # cycle on one core.
 name: fig2_cycles_M0_limit_a998_reduced
 system: {parameter_set: M0, n_rings: 25, seed: 1}

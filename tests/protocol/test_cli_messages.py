@@ -69,14 +69,14 @@ def test_validate_lists_each_leg_with_direction_and_steps(tiny_protocol, capsys)
 def test_validate_states_the_limit_cycle_tolerance_scaled_to_the_ring_count(
     tiny_protocol, tmp_path, capsys
 ):
-    # 2e-3 stated for 100 rings applies at the protocol's 4 rings as 2e-3 * sqrt(100 / 4)
+    # 2e-3 stated for 1 ring applies at the protocol's 4 rings as 2e-3 * sqrt(1 / 4)
     until = tmp_path / "until.yaml"
     until.write_text(tiny_protocol.read_text().replace(
         "  - repeat: 2\n",
-        "  - until: {probes: [0.55], tolerance: 2.0e-3, reference_rings: 100, consecutive: 2,"
+        "  - until: {probes: [0.55], tolerance: 2.0e-3, reference_rings: 1, consecutive: 2,"
         " max_cycles: 5}\n"))
     assert main(["validate", str(until)]) == 0
-    assert ("schedule[1] (until a limit cycle: P at the probes changes by less than 0.01 on "
+    assert ("schedule[1] (until a limit cycle: P at the probes changes by less than 0.001 on "
             "2 consecutive cycle(s), at most 5 cycles)") in capsys.readouterr().out
 
 

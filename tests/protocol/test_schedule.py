@@ -102,10 +102,12 @@ def test_a_limit_cycle_needs_consecutive_quiet_cycles(consecutive, expected):
     assert cursor.converged_cycles == {"0": expected}
 
 
-@pytest.mark.parametrize(("n_rings", "stops"), [(100, True), (400, False), (None, True)])
-def test_the_tolerance_scales_as_one_over_sqrt_rings(n_rings, stops):
+@pytest.mark.parametrize(("n_rings", "scale", "stops"),
+                         [(100, 1.0, True), (400, 0.5, False), (25, 1.0, True), (None, 1.0, True)])
+def test_the_tolerance_scales_as_one_over_sqrt_rings(n_rings, scale, stops):
     """A tolerance of 2e-3 stated for 100 rings is 1e-3 at 400: a change of 1.5e-3 per
-    cycle passes at 100 rings (and where the ring count is unknown) and not at 400."""
+    cycle passes at 100 rings (and where the ring count is unknown) and not at 400. It is
+    not loosened below 100 rings."""
     items = [
         {
             "until": {"probes": [0.11], "tolerance": 2e-3, "max_cycles": 4,
@@ -114,8 +116,7 @@ def test_the_tolerance_scales_as_one_over_sqrt_rings(n_rings, stops):
         }
     ]
     schedule, cursor, _ = _walk(items, drift=[0.0] + [1.5e-3] * 5, n_rings=n_rings)
-    assert schedule.tolerance(items[0]["until"]) == pytest.approx(
-        2e-3 * math.sqrt(100 / (n_rings or 100)))
+    assert schedule.tolerance(items[0]["until"]) == pytest.approx(2e-3 * scale)
     assert cursor.converged_cycles == {"0": 2 if stops else -1}
 
 

@@ -66,5 +66,7 @@ schedule:
     - 0.11
     - 0.12
     - 0.13
-    tolerance: 0.0001
+    tolerance: 0.0025
     max_cycles: 100
+    consecutive: 4
+    reference_rings: 100
