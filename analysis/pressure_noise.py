@@ -65,7 +65,7 @@ def frame_pairs(run, first_cycle, last_cycle, min_pressure=JAMMING_PRESSURE):
     return pairs
 
 
-def cell_changes(run, pairs, cells, assembly):
+def cell_changes(run, pairs, cells):
     """dP of every cell over every frame pair, for each grid of ``cells``.
 
     Returns
@@ -74,7 +74,7 @@ def cell_changes(run, pairs, cells, assembly):
         ``k -> (changes, mean rings per cell)``; changes over cells that hold a ring in
         both frames.
     """
-    ring_index = run.ring_index
+    ring_index, assembly = run.ring_index, run.assembly()
     out = {k: [] for k in cells}
     pressures = {}
 
@@ -121,7 +121,7 @@ def main(argv=None):
     pairs = frame_pairs(run, *args.cycles)
     if not pairs:
         p.error(f"{args.run}: no density has frames on consecutive cycles in {args.cycles}")
-    changes = cell_changes(run, pairs, args.cells, run.assembly())
+    changes = cell_changes(run, pairs, args.cells)
     rows = [{"cells": k, "regions": k * k, "rings_per_region": m,
              "rms_dP": float(np.sqrt(np.mean(d**2))), "median_abs_dP": float(np.median(np.abs(d))),
              "samples": int(d.size)} for k, (d, m) in sorted(changes.items())]

@@ -118,5 +118,4 @@ def region_pressure(monomer_pressures, labels, n_regions):
         raise ValueError(f"labels must have shape {values.shape}, got {labels.shape}")
     counts = np.bincount(labels, minlength=n_regions)
     sums = np.bincount(labels, weights=values, minlength=n_regions)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan), counts
+    return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan), counts

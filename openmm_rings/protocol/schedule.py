@@ -326,8 +326,9 @@ class Schedule:
 
     def _limit_cycle_reached(self, cursor, item):
         rule = item["until"]
+        tolerance = self.tolerance(rule)
         if all(
-            self._probe_change(cursor, cursor.repetition - k) < self.tolerance(rule)
+            self._probe_change(cursor, cursor.repetition - k) < tolerance
             for k in range(rule.get("consecutive", 1))
         ):
             cursor.converged_cycles[str(cursor.item)] = cursor.repetition + 1

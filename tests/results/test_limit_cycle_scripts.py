@@ -86,7 +86,7 @@ def test_whole_box_change_is_the_change_of_the_frames_pressure(cycled_run, tmp_p
     pairs = script["frame_pairs"](run, 1, 4)
     assert {round(rho, 2) for _, _, rho in pairs} == {0.58, 0.6}  # grid points nearest
     assert all(run.frames["cycle"][b] == run.frames["cycle"][a] + 1 for a, b, _ in pairs)
-    changes = script["cell_changes"](run, pairs, [1, 2], run.assembly())
+    changes = script["cell_changes"](run, pairs, [1, 2])
     frame_p = dict(zip(run.frames["frame"], run.frames["P"], strict=True))
     expected = [frame_p[b] - frame_p[a] for a, b, _ in pairs]
     np.testing.assert_allclose(changes[1][0], expected, rtol=1e-6, atol=1e-12)
