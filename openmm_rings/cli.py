@@ -249,46 +249,74 @@ def _sweep(args):
     return 0 if counts["done"] == len(rows) else 1
 
 
-def _status(args):
-    from openmm_rings.io.layout import OBSERVABLES_FILE, PROTOCOL_FILE, STATUS_FILE
+def _run_line(directory):
+    """One line on the state of a run directory, or None when it is not one."""
+    from openmm_rings.io.layout import PROTOCOL_FILE, STATUS_FILE
     from openmm_rings.io.rundir import RunRecord, run_status
+
+    record = RunRecord(directory)
+    resume = f"resume: openmm-rings run {directory / PROTOCOL_FILE} --out {directory} --resume"
+    if not record.has_observables:
+        if (directory / STATUS_FILE).is_file() and (directory / PROTOCOL_FILE).is_file():
+            # Stopped before its first step was written (while equilibrating).
+            status = record.status
+            return (f"{directory}: {run_status(directory)} before step 0 "
+                    f"({status.get('error', 'no steps yet')}); {resume}")
+        return None
+    state, status, rows = record.state, record.status, record.observables
+    line = f"{directory}: {state}"
+    if len(rows["step"]):
+        line += (
+            f", step {rows['step'][-1]}/{status.get('expected_steps', '?')}, "
+            f"cycle {rows['cycle'][-1]}, rho {rows['rho'][-1]:.5f}, P {rows['P'][-1]:.3e}, "
+            f"{int((~rows['converged']).sum())} not converged"
+        )
+    meta = record.checkpoint_record[1]
+    if state != "done" and meta:
+        line += f", checkpoint at step {meta['cursor']['step']}"
+    if "updated" in status:
+        line += f", updated {status['updated']}"
+    if state == "failed" and "error" in status:
+        line += f" ({status['error']})"
+    if state in ("failed", "stopped"):
+        line += f"; {resume}"
+    return line
+
+
+def _sweep_lines(directory):
+    """Lines on every run of a sweep directory, then a count of each state."""
+    import yaml
+
+    from openmm_rings.io.layout import SWEEP_FILE
+    from openmm_rings.io.rundir import run_status
+
+    names = [run["name"] for run in yaml.safe_load((directory / SWEEP_FILE).read_text())["runs"]]
+    counts = {}
+    for name in names:
+        run = directory / name
+        line = _run_line(run) if run.is_dir() else None
+        state = run_status(run) if line is not None else "not started"
+        counts[state] = counts.get(state, 0) + 1
+        yield line if line is not None else f"{run}: not started"
+    tally = ", ".join(f"{n} {state}" for state, n in counts.items())
+    yield f"{directory}: sweep of {len(names)} runs: {tally}"
+
+
+def _status(args):
+    from openmm_rings.io.layout import OBSERVABLES_FILE, SWEEP_FILE
 
     bad = 0
     for directory in map(Path, args.runs):
-        record = RunRecord(directory)
-        if not record.has_observables:
-            if (directory / STATUS_FILE).is_file() and (directory / PROTOCOL_FILE).is_file():
-                # Stopped before its first step was written (while equilibrating).
-                status = record.status
-                print(
-                    f"{directory}: {run_status(directory)} before step 0 "
-                    f"({status.get('error', 'no steps yet')}); resume: openmm-rings run "
-                    f"{directory / PROTOCOL_FILE} --out {directory} --resume"
-                )
-                continue
-            print(f"{directory}: not a run directory (no {OBSERVABLES_FILE})", file=sys.stderr)
+        if (directory / SWEEP_FILE).is_file():
+            for line in _sweep_lines(directory):
+                print(line)
+            continue
+        line = _run_line(directory)
+        if line is None:
+            print(f"{directory}: not a run or sweep directory (no {OBSERVABLES_FILE} or "
+                  f"{SWEEP_FILE})", file=sys.stderr)
             bad += 1
             continue
-        state, status, rows = record.state, record.status, record.observables
-        line = f"{directory}: {state}"
-        if len(rows["step"]):
-            line += (
-                f", step {rows['step'][-1]}/{status.get('expected_steps', '?')}, "
-                f"cycle {rows['cycle'][-1]}, rho {rows['rho'][-1]:.5f}, P {rows['P'][-1]:.3e}, "
-                f"{int((~rows['converged']).sum())} not converged"
-            )
-        meta = record.checkpoint_record[1]
-        if state != "done" and meta:
-            line += f", checkpoint at step {meta['cursor']['step']}"
-        if "updated" in status:
-            line += f", updated {status['updated']}"
-        if state == "failed" and "error" in status:
-            line += f" ({status['error']})"
-        if state in ("failed", "stopped"):
-            line += (
-                f"; resume: openmm-rings run {directory / PROTOCOL_FILE} --out {directory} "
-                "--resume"
-            )
         print(line)
     return 2 if bad else 0
 
@@ -373,9 +401,12 @@ def build_parser():
     run.set_defaults(handler=_run)
 
     status = commands.add_parser(
-        "status", help="the state of run directories: running, stopped, done, failed"
+        "status",
+        help="the state of run directories (running, stopped, done, failed) and of every "
+        "run of a sweep directory",
     )
-    status.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run directories")
+    status.add_argument("runs", nargs="+", metavar="RUN_DIR",
+                        help="run directories or sweep directories (`sweep --out`)")
     status.set_defaults(handler=_status)
 
     sweep = commands.add_parser("sweep", help="run a sweep of protocols on Dask")

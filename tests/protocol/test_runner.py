@@ -285,7 +285,27 @@ def test_status_tells_running_stopped_and_done_apart(finished_run, tmp_path, cap
     assert main(resume.split()[1:]) == 0
     assert main(["status", str(stopped), str(tmp_path)]) == 2
     captured = capsys.readouterr()
-    assert f"{stopped}: done" in captured.out and "not a run directory" in captured.err
+    assert f"{stopped}: done" in captured.out and "not a run or sweep directory" in captured.err
+
+
+def test_status_of_a_sweep_directory_lists_every_run(finished_run, tmp_path, capsys):
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    names = ["seed-1", "seed-2", "seed-3"]
+    (sweep / "sweep.yaml").write_text(yaml.safe_dump(
+        {"name": "s", "axes": ["seed"],
+         "runs": [{"name": n, "parameters": {"seed": i}} for i, n in enumerate(names, 1)]}))
+    shutil.copytree(finished_run, sweep / "seed-1")
+    shutil.copytree(finished_run, sweep / "seed-2")
+    status = json.loads((sweep / "seed-2" / "status.json").read_text())
+    (sweep / "seed-2" / "status.json").write_text(json.dumps({**status, "status": "running"}))
+    assert main(["status", str(sweep)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith(f"{sweep / 'seed-1'}: done, step 53/53")
+    assert lines[1].startswith(f"{sweep / 'seed-2'}: stopped")
+    assert f"--out {sweep / 'seed-2'} --resume" in lines[1]
+    assert lines[2] == f"{sweep / 'seed-3'}: not started"
+    assert lines[3] == f"{sweep}: sweep of 3 runs: 1 done, 1 stopped, 1 not started"
 
 
 def test_a_run_stopped_during_equilibration_starts_afresh_on_resume(
