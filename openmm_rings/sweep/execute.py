@@ -150,7 +150,7 @@ def run_sweep(sweep, directory, client, platform=None, stream=None):
     done_before = len(sweep.runs) - len(pending)
     stream.write(
         f"sweep {sweep.name}: {len(sweep.runs)} runs, {done_before} already done, "
-        f"{len(pending)} to run\n"
+        f"{len(pending)} to run (each run's step: openmm-rings status {directory})\n"
     )
     resources = {"GPU": 1} if sweep.cluster["gpus_per_worker"] else None
     futures = {
