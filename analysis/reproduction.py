@@ -94,6 +94,7 @@ QUANTITIES = (
     "rho_b, first compression",
     "rho at max B, first compression",
     "rattlers at rho_J, first compression",
+    "rattler fraction at rho_J, first compression",
     "Z_J without rattlers, first compression",
     "rho_J held, first compression",
     "Z at P = 1e-3, first compression",
@@ -113,6 +114,7 @@ SIZE_QUANTITIES = (
     "rho_J, first compression",
     "Z_J, first compression",
     "Z_J without rattlers, first compression",
+    "rattler fraction at rho_J, first compression",
     "rho_J held, first compression",
     "Z at P = 1e-3, first compression",
     "rho_b, first compression",
@@ -123,6 +125,7 @@ SIZE_LABELS = {
     "rho_J, first compression": "rho_J (first P > P_J)",
     "Z_J, first compression": "Z_J, all rings",
     "Z_J without rattlers, first compression": "Z_J without rattlers",
+    "rattler fraction at rho_J, first compression": "rattlers at rho_J (fraction of rings)",
     "rho_J held, first compression": "rho_J, jammed for good",
     "Z at P = 1e-3, first compression": "Z at P = 1e-3, all rings",
     "rho_b, first compression": "rho_b (largest chi_a past rho_J)",
@@ -218,6 +221,9 @@ def numbers(tables, facts):
         if counted:
             name, row = counted[0]
             put("rattlers at rho_J, first compression", system, name, row["rattlers_2"])
+            if name in facts:
+                put("rattler fraction at rho_J, first compression", system, name,
+                    row["rattlers_2"] / facts[name]["n_rings"])
             put("Z_J without rattlers, first compression", system, name, row["Z_2"])
         run = _first(CYCLE_RUNS[system], tables.__contains__)
         cycles = tables.get(run, {}).get("cycles", [])
@@ -265,7 +271,8 @@ def seed_runs(folders, out, analyze_runs=True):
     rows : list of dict
         Rows of ``numbers.csv``, from the runs that are done: "rho_J, first compression"
         and "Z_J, first compression" of each run, "Z_J without rattlers, first
-        compression" where its first jamming has a frame, and, where its first
+        compression" and "rattler fraction at rho_J, first compression" (2-core rattlers
+        over rings) where its first jamming has a frame, and, where its first
         compression ends jammed, "rho_J held, first compression" (the onset from which
         P stays above P_J) and "Z at P = 1e-3, first compression" (``jamming.csv``'s
         ``Z_P_ref``, NaN when unbracketed), and "rho_b, first compression" (chi_a rule)
@@ -296,6 +303,8 @@ def seed_runs(folders, out, analyze_runs=True):
                       ("Z_J, first compression", first["Z"])]
             if first["frame"] >= 0:
                 values.append(("Z_J without rattlers, first compression", first["Z_2"]))
+                values.append(("rattler fraction at rho_J, first compression",
+                               first["rattlers_2"] / fact["n_rings"]))
             values += _held_rows(read_csv(copy / OBSERVABLES_FILE))
             values += _buckling_rows(read_csv(copy / "branches.csv")[:1])
             for quantity, value in values:

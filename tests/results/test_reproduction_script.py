@@ -313,3 +313,24 @@ def test_the_report_quotes_the_committed_size_table():
     missing = [line for line in runpy.run_path(str(SCRIPT))["size_table"](rows)
                if line not in report]
     assert missing == []
+
+
+def test_a_seed_run_with_a_jamming_frame_gives_its_rattler_fraction(tmp_path):
+    """A committed 100-ring copy (K30 seed 1) whose first jamming has a frame: its rows
+    include Z_J without rattlers and the 2-core rattlers over the rings, at least the
+    rings with no contact, and all-ring Z_J is the non-rattler Z_J diluted by them (its
+    rattlers carry no contact)."""
+    script = runpy.run_path(str(SCRIPT))
+    name = "seed-1_system-K30"
+    shutil.copytree(SCRIPT.parents[1] / "docs" / "reproduction" / "seeds_100" / name,
+                    tmp_path / "seeds_100" / name)
+    facts, rows = script["seed_runs"]([tmp_path / "seeds_100"], tmp_path, analyze_runs=False)
+    ours = {r["quantity"]: r["ours"] for r in rows}
+    with open(tmp_path / "seeds_100" / name / "jamming.csv") as handle:
+        first = next(csv.DictReader(handle))
+    n_rings = facts[f"seeds_100/{name}"]["n_rings"]
+    fraction = ours["rattler fraction at rho_J, first compression"]
+    assert n_rings == 100 and fraction == int(first["rattlers_2"]) / n_rings
+    assert fraction >= int(first["contacts_histogram"].split(";")[0]) / n_rings > 0
+    assert ours["Z_J, first compression"] == pytest.approx(
+        ours["Z_J without rattlers, first compression"] * (1 - fraction), rel=1e-12)
