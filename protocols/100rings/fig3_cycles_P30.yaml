@@ -2,7 +2,9 @@
 # rho_m = 0.085 and rho_t = 0.125, as protocols/fig3_cycles_P30.yaml, for at least 10 cycles
 # or until the limit-cycle rule stops it. Step, preparation and the rule's tolerance as
 # protocols/100rings/fig2_cycles_M0.yaml, which says why (alpha = 0.998 from the step-size
-# study; 1e-4 because one rearrangement moves P at a probe by ~c P / n).
+# study; the rule's 2.5e-3 on 4 consecutive cycles, scaled by sqrt(100 / n) above 100
+# rings, from the cycle-to-cycle noise measured on the M0 run: docs/reproduction.md,
+# "The limit-cycle rule").
 # Frames: the turning points (f_b, <dr^2>, dL^2 at rho_t), Fig. 5's densities and each step
 # whose P crosses P_J (Z_J with and without rattlers on every compression).
 # Cost on one core of the 2-core CPU machine (contact-damped trust-region step): ~30 min a
