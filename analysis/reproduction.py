@@ -387,12 +387,7 @@ def size_rows(rows):
         for one), ``paper``, ``values`` (``seed:value``, ';'-joined). A seed counts once
         (its first row: the main runs' come before the sweeps').
     """
-    groups = {}
-    for r in rows:
-        if (r["quantity"] in SIZE_QUANTITIES and r["size"] and r["ours"] != ""
-                and not _missing(r["ours"])):
-            key = (r["quantity"], r["system"], int(r["size"].split()[0]))
-            groups.setdefault(key, {}).setdefault(int(r["seed"]), float(r["ours"]))
+    groups = _by_seed(rows)
     out = []
     for quantity, system, rings in sorted(groups, key=lambda k: (
             SIZE_QUANTITIES.index(k[0]), SYSTEMS.index(k[1]), k[2])):
@@ -406,6 +401,49 @@ def size_rows(rows):
                     "paper": PAPER.get((quantity, system), ""),
                     "values": ";".join(f"{k}:{v:.4g}" for k, v in sorted(by_seed.items()))})
     return out
+
+
+def _by_seed(rows):
+    """``(quantity, system, rings) -> {seed: value}`` of the :data:`SIZE_QUANTITIES` rows
+    of ``numbers.csv`` that have a value; a seed counts once (its first row)."""
+    groups = {}
+    for r in rows:
+        if r["quantity"] in SIZE_QUANTITIES and r["size"] and r["ours"] != "":
+            value = float(r["ours"])  # numbers.csv as read back holds strings
+            if not math.isnan(value):
+                key = (r["quantity"], r["system"], int(r["size"].split()[0]))
+                groups.setdefault(key, {}).setdefault(int(r["seed"]), value)
+    return groups
+
+
+def seed_table(rows, rings):
+    """The per-seed values behind one column of the size table, as markdown lines: a row
+    per system and seed, a column per :data:`SIZE_QUANTITIES` entry (empty where the run
+    gives none), with the digits of :func:`size_table`.
+
+    ``docs/reproduction.md`` quotes these lines as they are (a test checks it).
+
+    Parameters
+    ----------
+    rows : list of dict
+        ``numbers.csv`` rows.
+    rings : int
+        The ring count.
+    """
+    groups = _by_seed(rows)
+    lines = ["| system | seed | " + " | ".join(SIZE_LABELS[q] for q in SIZE_QUANTITIES) + " |",
+             "|---|---|" + "---|" * len(SIZE_QUANTITIES)]
+    for system in SYSTEMS:
+        seeds = sorted({seed for (q, s, n), by in groups.items() if (s, n) == (system, rings)
+                        for seed in by})
+        for seed in seeds:
+            cells = []
+            for quantity in SIZE_QUANTITIES:
+                value = groups.get((quantity, system, rings), {}).get(seed)
+                digits = 4 if quantity.startswith("rho") else 2
+                cells.append("" if value is None else f"{value:.{digits}f}")
+            lines.append(f"| {system} | {seed} | " + " | ".join(cells) + " |")
+    return lines
 
 
 def size_table(rows):
@@ -447,7 +485,8 @@ def _size_lines(rows):
 def write_numbers(found, facts, out, memory=(), seeds=()):
     """``numbers.csv``, ``sizes.csv`` and ``numbers.md``: every paper quantity and every
     one we measured, then the ``seeds`` rows (:func:`seed_runs`), then the runs, then the
-    sizes (:func:`size_rows`), then the ``memory`` rows (:func:`memory_rows`) if any."""
+    sizes (:func:`size_rows`) and the seeds of the largest size (:func:`seed_table`),
+    then the ``memory`` rows (:func:`memory_rows`) if any."""
     keys = [(q, s) for q in QUANTITIES for s in SYSTEMS if (q, s) in PAPER or (q, s) in found]
     rows = []
     for quantity, system in keys:
@@ -483,6 +522,9 @@ def write_numbers(found, facts, out, memory=(), seeds=()):
             writer.writeheader()
             writer.writerows(sizes)
         lines += _size_lines(sizes)
+        largest = max(r["rings"] for r in sizes)
+        lines += ["", f"Seeds at {largest} rings (the values behind that column).", "",
+                  *seed_table(rows, largest)]
     if memory:
         lines += _memory_lines(memory)
     (out / "numbers.md").write_text("\n".join(lines) + "\n")

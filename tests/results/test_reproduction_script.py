@@ -302,16 +302,43 @@ def test_the_size_table_has_a_column_per_ring_count():
     assert set(script["SIZE_LABELS"]) == set(script["SIZE_QUANTITIES"])
 
 
+def test_the_seed_table_gives_each_seed_a_row_and_each_quantity_a_column():
+    script = runpy.run_path(str(SCRIPT))
+
+    def row(quantity, system, rings, seed, value):
+        return {"quantity": quantity, "system": system, "paper": "", "ours": value,
+                "run": "s", "size": f"{rings} rings, {rings * 100} monomers", "seed": seed}
+
+    z, rho = "Z_J, first compression", "rho_J, first compression"
+    rows = [row(rho, "K30", 100, 2, 0.101815), row(z, "K30", 100, 2, 3.456),
+            row(z, "K30", 100, 2, 9.0),  # a later row of the same seed does not count
+            row(rho, "M0", 100, 1, 0.1), row(rho, "M0", 25, 3, 0.09),
+            row(z, "M0", 100, 1, float("nan")), row("rattlers at rho_J, first compression",
+                                                     "M0", 100, 1, 5)]
+    lines = script["seed_table"](rows, 100)
+    labels = [script["SIZE_LABELS"][q] for q in script["SIZE_QUANTITIES"]]
+    assert lines[0] == "| system | seed | " + " | ".join(labels) + " |"
+    empty = len(labels) - 2
+    assert lines[2:] == ["| M0 | 1 | 0.1000 | " + " | " * empty + " |",
+                         "| K30 | 2 | 0.1018 | 3.46 | " + " | " * (empty - 1) + " |"]
+
+
 def test_the_report_quotes_the_committed_size_table():
     """docs/reproduction.md's size table is size_table() of docs/reproduction/sizes.csv,
-    line for line: a hand-copied number that drifts from its table fails here."""
+    and its seed table seed_table() of numbers.csv at the largest size, line for line: a
+    hand-copied number that drifts from its table fails here."""
     docs = SCRIPT.parents[1] / "docs"
     with open(docs / "reproduction" / "sizes.csv") as handle:
         rows = [{**r, "rings": int(r["rings"]), "seeds": int(r["seeds"]),
                  "mean": float(r["mean"]), "sd": float(r["sd"])} for r in csv.DictReader(handle)]
     report = (docs / "reproduction.md").read_text().splitlines()
-    missing = [line for line in runpy.run_path(str(SCRIPT))["size_table"](rows)
-               if line not in report]
+    script = runpy.run_path(str(SCRIPT))
+    missing = [line for line in script["size_table"](rows) if line not in report]
+    assert missing == []
+    with open(docs / "reproduction" / "numbers.csv") as handle:
+        numbers = list(csv.DictReader(handle))
+    largest = max(r["rings"] for r in rows)
+    missing = [line for line in script["seed_table"](numbers, largest) if line not in report]
     assert missing == []
 
 
