@@ -221,9 +221,8 @@ def numbers(tables, facts):
         if counted:
             name, row = counted[0]
             put("rattlers at rho_J, first compression", system, name, row["rattlers_2"])
-            if name in facts:
-                put("rattler fraction at rho_J, first compression", system, name,
-                    row["rattlers_2"] / facts[name]["n_rings"])
+            put("rattler fraction at rho_J, first compression", system, name,
+                row["rattlers_2"] / facts[name]["n_rings"])
             put("Z_J without rattlers, first compression", system, name, row["Z_2"])
         run = _first(CYCLE_RUNS[system], tables.__contains__)
         cycles = tables.get(run, {}).get("cycles", [])
@@ -440,10 +439,14 @@ def seed_table(rows, rings):
             cells = []
             for quantity in SIZE_QUANTITIES:
                 value = groups.get((quantity, system, rings), {}).get(seed)
-                digits = 4 if quantity.startswith("rho") else 2
-                cells.append("" if value is None else f"{value:.{digits}f}")
+                cells.append("" if value is None else f"{value:.{_digits(quantity)}f}")
             lines.append(f"| {system} | {seed} | " + " | ".join(cells) + " |")
     return lines
+
+
+def _digits(quantity):
+    """Decimals of a size- or seed-table cell: four for densities, two for the rest."""
+    return 4 if quantity.startswith("rho") else 2
 
 
 def size_table(rows):
@@ -463,7 +466,7 @@ def size_table(rows):
              + " | paper (1000 rings) |", "|---|---|" + "---|" * (len(rings) + 1)]
     cells = {}
     for r in rows:
-        digits = 4 if r["quantity"].startswith("rho") else 2
+        digits = _digits(r["quantity"])
         mean = f"{r['mean']:.{digits}f}"
         sd = "" if math.isnan(r["sd"]) else f" +- {r['sd']:.{digits}f}"
         cells.setdefault((r["quantity"], r["system"]), {})[r["rings"]] = (

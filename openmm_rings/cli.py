@@ -250,7 +250,7 @@ def _sweep(args):
 
 
 def _run_line(directory):
-    """One line on the state of a run directory, or None when it is not one."""
+    """The state of a run directory and one line on it, or None when it is not one."""
     from openmm_rings.io.layout import PROTOCOL_FILE, STATUS_FILE
     from openmm_rings.io.rundir import RunRecord, run_status
 
@@ -259,9 +259,9 @@ def _run_line(directory):
     if not record.has_observables:
         if (directory / STATUS_FILE).is_file() and (directory / PROTOCOL_FILE).is_file():
             # Stopped before its first step was written (while equilibrating).
-            status = record.status
-            return (f"{directory}: {run_status(directory)} before step 0 "
-                    f"({status.get('error', 'no steps yet')}); {resume}")
+            state = run_status(directory)
+            return state, (f"{directory}: {state} before step 0 "
+                           f"({record.status.get('error', 'no steps yet')}); {resume}")
         return None
     state, status, rows = record.state, record.status, record.observables
     line = f"{directory}: {state}"
@@ -280,7 +280,7 @@ def _run_line(directory):
         line += f" ({status['error']})"
     if state in ("failed", "stopped"):
         line += f"; {resume}"
-    return line
+    return state, line
 
 
 def _sweep_lines(directory):
@@ -288,16 +288,15 @@ def _sweep_lines(directory):
     import yaml
 
     from openmm_rings.io.layout import SWEEP_FILE
-    from openmm_rings.io.rundir import run_status
 
     names = [run["name"] for run in yaml.safe_load((directory / SWEEP_FILE).read_text())["runs"]]
     counts = {}
     for name in names:
         run = directory / name
-        line = _run_line(run) if run.is_dir() else None
-        state = run_status(run) if line is not None else "not started"
+        known = _run_line(run) if run.is_dir() else None
+        state, line = known or ("not started", f"{run}: not started")
         counts[state] = counts.get(state, 0) + 1
-        yield line if line is not None else f"{run}: not started"
+        yield line
     tally = ", ".join(f"{n} {state}" for state, n in counts.items())
     yield f"{directory}: sweep of {len(names)} runs: {tally}"
 
@@ -311,13 +310,13 @@ def _status(args):
             for line in _sweep_lines(directory):
                 print(line)
             continue
-        line = _run_line(directory)
-        if line is None:
+        known = _run_line(directory)
+        if known is None:
             print(f"{directory}: not a run or sweep directory (no {OBSERVABLES_FILE} or "
                   f"{SWEEP_FILE})", file=sys.stderr)
             bad += 1
             continue
-        print(line)
+        print(known[1])
     return 2 if bad else 0
 
 
