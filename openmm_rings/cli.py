@@ -274,6 +274,10 @@ def _run_line(directory):
     meta = record.checkpoint_record[1]
     if state != "done" and meta:
         line += f", checkpoint at step {meta['cursor']['step']}"
+        line += _limit_cycle_text(record)
+    for block, cycle in status.get("limit_cycles", {}).items():
+        line += (f", block {int(block) + 1}: limit cycle reached on its cycle {cycle}"
+                 if cycle > 0 else f", block {int(block) + 1}: max_cycles ran out first")
     if "updated" in status:
         line += f", updated {status['updated']}"
     if state == "failed" and "error" in status:
@@ -281,6 +285,25 @@ def _run_line(directory):
     if state in ("failed", "stopped"):
         line += f"; {resume}"
     return state, line
+
+
+def _limit_cycle_text(record):
+    """The limit-cycle rule's standing at a run's checkpoint, or "" outside an until block."""
+    from openmm_rings.protocol.schedule import Cursor, Schedule
+
+    arrays, meta = record.checkpoint_record
+    schedule = Schedule(record.protocol.get("schedule", []), None, len(arrays["ring_sizes"]))
+    progress = schedule.limit_cycle_progress(Cursor(**meta["cursor"]))
+    if progress is None:
+        return ""
+    recent = list(progress.changes.items())[-progress.consecutive:]
+    if not recent:
+        return f", block {progress.block + 1}: no cycle compared yet"
+    cycles = "-".join(str(c) for c in dict.fromkeys((recent[0][0], recent[-1][0])))
+    values = ", ".join(f"{change:.1e}" for _, change in recent)
+    return (f", block {progress.block + 1}: largest probe change into its cycles {cycles} "
+            f"{values}; {progress.quiet} in a row below {progress.tolerance:.1e} "
+            f"({progress.consecutive} needed)")
 
 
 def _sweep_lines(directory):

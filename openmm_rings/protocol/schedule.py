@@ -129,6 +129,55 @@ class Cursor:
         return asdict(self)
 
 
+def probe_changes(probes):
+    """Largest change of P at the probes into each repetition from the one before.
+
+    Parameters
+    ----------
+    probes : dict
+        :attr:`Cursor.probes`: ``{"rep": {"leg:j": P}}``.
+
+    Returns
+    -------
+    dict of int to float
+        Repetition -> max |P_rep - P_(rep-1)| over the probes (reduced pressure), for
+        the repetitions whose probes and the previous repetition's are all known and the
+        same set (not the first, nor one still being walked).
+    """
+    changes = {}
+    for rep, now in probes.items():
+        before = probes.get(str(int(rep) - 1))
+        if before is not None and now and set(now) == set(before):
+            changes[int(rep)] = max(abs(now[k] - before[k]) for k in now)
+    return dict(sorted(changes.items()))
+
+
+@dataclass(frozen=True)
+class LimitCycleProgress:
+    """Where an ``until`` block stands (:meth:`Schedule.limit_cycle_progress`).
+
+    Attributes
+    ----------
+    block : int
+        Index of the block in the schedule.
+    changes : dict of int to float
+        Completed cycle of the block (from 1) -> largest change of P at the probes
+        into it from the cycle before (reduced pressure).
+    tolerance : float
+        The tolerance the rule applies to this assembly (:meth:`Schedule.tolerance`).
+    quiet : int
+        Cycles in a row, ending with the last completed one, whose change is below it.
+    consecutive : int
+        Cycles in a row the rule asks for.
+    """
+
+    block: int
+    changes: dict
+    tolerance: float
+    quiet: int
+    consecutive: int
+
+
 @dataclass
 class ScheduledStep:
     """One step of a schedule, as :meth:`Schedule.steps` yields it.
@@ -183,7 +232,9 @@ class Schedule:
     ----------
     items : list of dict
         The resolved ``schedule`` section (legs ``{"to": rho}`` and blocks).
-    grid : DensityGrid
+    grid : DensityGrid or None
+        None for a schedule that is only asked about its limit-cycle rule
+        (:meth:`tolerance`, :meth:`limit_cycle_progress`), not walked.
     n_rings : int, optional
         Rings in the assembly: an ``until`` tolerance stated for ``reference_rings``
         rings is scaled to it (:meth:`tolerance`).
@@ -327,8 +378,9 @@ class Schedule:
     def _limit_cycle_reached(self, cursor, item):
         rule = item["until"]
         tolerance = self.tolerance(rule)
+        changes = probe_changes(cursor.probes)
         if all(
-            self._probe_change(cursor, cursor.repetition - k) < tolerance
+            changes.get(cursor.repetition - k, math.inf) < tolerance
             for k in range(rule.get("consecutive", 1))
         ):
             cursor.converged_cycles[str(cursor.item)] = cursor.repetition + 1
@@ -338,14 +390,36 @@ class Schedule:
             return True
         return False
 
-    @staticmethod
-    def _probe_change(cursor, repetition):
-        """Largest change of P at the probes from ``repetition - 1`` to it (inf if unknown)."""
-        now = cursor.probes.get(str(repetition), {})
-        before = cursor.probes.get(str(repetition - 1))
-        if before is None or not now or set(now) != set(before):
-            return math.inf
-        return max(abs(now[k] - before[k]) for k in now)
+    def limit_cycle_progress(self, cursor):
+        """How far the ``until`` block being walked is from its limit cycle.
+
+        Parameters
+        ----------
+        cursor : Cursor
+
+        Returns
+        -------
+        LimitCycleProgress or None
+            None when the cursor is not inside an ``until`` block.
+        """
+        item = {} if cursor.done or cursor.item >= len(self.items) else self.items[cursor.item]
+        if "until" not in item:
+            return None
+        rule = item["until"]
+        tolerance = self.tolerance(rule)
+        changes = probe_changes(cursor.probes)
+        # Repetitions before the current one are complete; count the quiet ones that
+        # end the record, as the rule does when the current one finishes.
+        quiet, repetition = 0, cursor.repetition - 1
+        while changes.get(repetition, math.inf) < tolerance:
+            quiet, repetition = quiet + 1, repetition - 1
+        return LimitCycleProgress(
+            block=cursor.item,
+            changes={r + 1: c for r, c in changes.items() if r < cursor.repetition},
+            tolerance=tolerance,
+            quiet=quiet,
+            consecutive=rule.get("consecutive", 1),
+        )
 
     def leg_plan(self, box_length):
         """Every leg as walked from a starting box (``until`` blocks at ``max_cycles``).

@@ -308,6 +308,46 @@ def test_status_of_a_sweep_directory_lists_every_run(finished_run, tmp_path, cap
     assert lines[3] == f"{sweep}: sweep of 3 runs: 1 done, 1 stopped, 1 not started"
 
 
+def test_status_tells_how_far_an_until_block_is_from_its_limit_cycle(
+    tiny_protocol, tmp_path, capsys, monkeypatch
+):
+    """Stopped inside an until block, status gives the probe changes of the completed
+    cycles, how many in a row are quiet and how many the rule needs; once the run is done
+    it gives the cycle at which the limit cycle was reached."""
+    import openmm_rings.protocol.runner as runner
+
+    protocol = yaml.safe_load(tiny_protocol.read_text())
+    protocol["schedule"] = [{
+        "until": {"probes": [0.55], "tolerance": 1.0, "consecutive": 2, "max_cycles": 5},
+        "legs": [{"to": 0.6}, {"to": 0.5}],
+    }]
+    path = tmp_path / "until.yaml"
+    path.write_text(yaml.safe_dump(protocol))
+    step, calls = runner.quasistatic_step, []
+
+    def failing(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 50:  # in cycle 3's compression (cycles 1-2 are steps 1-43)
+            raise RuntimeError("stopped")
+        return step(*args, **kwargs)
+
+    out = tmp_path / "run"
+    with monkeypatch.context() as patch:
+        patch.setattr(runner, "quasistatic_step", failing)
+        with pytest.raises(RuntimeError):
+            main(["run", str(path), "--out", str(out)])
+    capsys.readouterr()
+    assert main(["status", str(out)]) == 0
+    line = capsys.readouterr().out
+    assert "block 1: largest probe change into its cycles 2 " in line
+    assert "; 1 in a row below 1.0e+00 (2 needed)" in line
+    assert main(["run", str(path), "--out", str(out), "--resume"]) == 0
+    capsys.readouterr()
+    assert main(["status", str(out)]) == 0
+    line = capsys.readouterr().out
+    assert "block 1: limit cycle reached on its cycle 3" in line and "probe change" not in line
+
+
 def test_a_run_stopped_during_equilibration_starts_afresh_on_resume(
     tiny_protocol, tmp_path, finished_run, monkeypatch
 ):

@@ -9,13 +9,14 @@ from openmm_rings.protocol.schedule import DensityGrid, Schedule
 N, L0, ALPHA = 1000, 100.0, 0.99
 
 
-def _walk(items, pressure=lambda length: 1.0 / length, n_rings=None, drift=None):
-    """Walk ``items`` to the end; P from ``pressure(L)``, plus on cycle c (1-based) the
-    sum of ``drift[:c]`` when given (the cycle-to-cycle change at every probe)."""
+def _walk(items, pressure=lambda length: 1.0 / length, n_rings=None, drift=None, legs=None):
+    """Walk ``items`` to the end (or through ``legs`` legs); P from ``pressure(L)``, plus
+    on cycle c (1-based) the sum of ``drift[:c]`` when given (the cycle-to-cycle change at
+    every probe)."""
     schedule = Schedule(items, DensityGrid(N, L0, ALPHA), n_rings)
     cursor = schedule.start()
     steps = []
-    while not cursor.done:
+    while not cursor.done and cursor.legs_done != legs:
         schedule.begin_step(cursor)
         length, ends = schedule.next_length(cursor)
         direction = schedule.direction(cursor)
@@ -118,6 +119,36 @@ def test_the_tolerance_scales_as_one_over_sqrt_rings(n_rings, scale, stops):
     schedule, cursor, _ = _walk(items, drift=[0.0] + [1.5e-3] * 5, n_rings=n_rings)
     assert schedule.tolerance(items[0]["until"]) == pytest.approx(2e-3 * scale)
     assert cursor.converged_cycles == {"0": 2 if stops else -1}
+
+
+SETTLING = {2: 1e-2, 3: 1e-5, 4: 1e-5, 5: 1e-5}
+
+
+@pytest.mark.parametrize(("legs", "changes", "quiet"),
+                         [(2, {}, 0), (5, {2: 1e-2}, 0), (10, SETTLING, 3), (11, SETTLING, 3)])
+def test_limit_cycle_progress_counts_the_quiet_cycles_so_far(legs, changes, quiet):
+    """Mid-block, the progress holds the change into each completed cycle (not the one
+    being walked) and the quiet cycles that end the record: what the rule will count."""
+    items = [
+        {
+            "until": {"probes": [0.11], "tolerance": 2e-3, "max_cycles": 20,
+                      "consecutive": 4, "reference_rings": 100},
+            "legs": [{"to": 0.12}, {"to": 0.105}],
+        }
+    ]
+    drift = [0.0, 1e-2, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5]
+    schedule, cursor, _ = _walk(items, drift=drift, n_rings=400, legs=legs)
+    progress = schedule.limit_cycle_progress(cursor)
+    assert progress.block == 0 and progress.consecutive == 4
+    assert progress.tolerance == pytest.approx(1e-3)
+    assert progress.changes.keys() == changes.keys()
+    for cycle, change in changes.items():
+        assert progress.changes[cycle] == pytest.approx(change, rel=1e-6)
+    assert progress.quiet == quiet
+    _, done, _ = _walk(items, drift=drift, n_rings=400)
+    assert done.converged_cycles == {"0": 6}
+    assert schedule.limit_cycle_progress(done) is None
+    assert Schedule([{"to": 0.12}], None).limit_cycle_progress(cursor) is None
 
 
 def test_zero_length_leg_is_rejected():
