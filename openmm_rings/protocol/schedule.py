@@ -152,6 +152,17 @@ def probe_changes(probes):
     return dict(sorted(changes.items()))
 
 
+def _quiet_cycles(changes, tolerance, last):
+    """Repetitions in a row, ending with ``last``, whose probe change is below ``tolerance``.
+
+    ``changes`` is :func:`probe_changes`'s; a repetition without a change ends the run.
+    """
+    quiet = 0
+    while changes.get(last - quiet, math.inf) < tolerance:
+        quiet += 1
+    return quiet
+
+
 @dataclass(frozen=True)
 class LimitCycleProgress:
     """Where an ``until`` block stands (:meth:`Schedule.limit_cycle_progress`).
@@ -378,11 +389,8 @@ class Schedule:
     def _limit_cycle_reached(self, cursor, item):
         rule = item["until"]
         tolerance = self.tolerance(rule)
-        changes = probe_changes(cursor.probes)
-        if all(
-            changes.get(cursor.repetition - k, math.inf) < tolerance
-            for k in range(rule.get("consecutive", 1))
-        ):
+        quiet = _quiet_cycles(probe_changes(cursor.probes), tolerance, cursor.repetition)
+        if quiet >= rule.get("consecutive", 1):
             cursor.converged_cycles[str(cursor.item)] = cursor.repetition + 1
             return True
         if cursor.repetition + 1 >= rule["max_cycles"]:
@@ -408,16 +416,13 @@ class Schedule:
         rule = item["until"]
         tolerance = self.tolerance(rule)
         changes = probe_changes(cursor.probes)
-        # Repetitions before the current one are complete; count the quiet ones that
-        # end the record, as the rule does when the current one finishes.
-        quiet, repetition = 0, cursor.repetition - 1
-        while changes.get(repetition, math.inf) < tolerance:
-            quiet, repetition = quiet + 1, repetition - 1
+        # Repetitions before the current one are complete: the quiet ones that end the
+        # record are what the rule counts when the current one finishes.
         return LimitCycleProgress(
             block=cursor.item,
             changes={r + 1: c for r, c in changes.items() if r < cursor.repetition},
             tolerance=tolerance,
-            quiet=quiet,
+            quiet=_quiet_cycles(changes, tolerance, cursor.repetition - 1),
             consecutive=rule.get("consecutive", 1),
         )
 
