@@ -164,8 +164,10 @@ def _run(args):
 
         origin = run.forked_from
         _, meta = load_checkpoint(run.directory / CHECKPOINT_FILE)
+        adopted = (f" (its prepared state; this protocol differs in "
+                   f"{', '.join(origin['differs_in'])})" if origin.get("differs_in") else "")
         print(
-            f"{args.out}: forked from {args.source} at step {origin['step']}; "
+            f"{args.out}: forked from {args.source} at step {origin['step']}{adopted}; "
             f"{_to_go(run.total_steps, origin['step'], meta['cursor'])}"
         )
     else:
@@ -223,6 +225,8 @@ def _report_platform(run):
 def _sweep(args):
     from openmm_rings.sweep import load_sweep, make_client, run_sweep
 
+    if args.at_step is not None and args.source is None:
+        raise ParameterError("--at-step", "needs --from SWEEP_DIR")
     sweep = load_sweep(args.sweep)
     cluster = dict(sweep.cluster)
     if args.cluster:
@@ -235,7 +239,7 @@ def _sweep(args):
     if args.source is not None:
         from openmm_rings.sweep.extend import fork_runs
 
-        for name, step, why in fork_runs(sweep, args.out, args.source):
+        for name, step, why in fork_runs(sweep, args.out, args.source, args.at_step):
             print(f"{name}: forked from {Path(args.source) / name} at step {step}"
                   if step is not None else f"{name}: not forked ({why})")
     with make_client(cluster, scheduler=args.scheduler, workers=args.workers) as client:
@@ -406,7 +410,8 @@ def build_parser():
         dest="source",
         metavar="RUN_DIR",
         help="fork: start at a step of RUN_DIR that shares this protocol's schedule "
-        "(system, initial, step and output must be equal)",
+        "(system, initial, step and output must be equal; with --at-step 0 only system "
+        "and initial: the run starts from RUN_DIR's prepared state)",
     )
     run.add_argument(
         "--at-step",
@@ -450,6 +455,13 @@ def build_parser():
         metavar="SWEEP_DIR",
         help="start each run not yet begun as a fork of the same-named run of SWEEP_DIR, "
         "at the last step they share (a sweep taken further: the shared steps are not redone)",
+    )
+    sweep.add_argument(
+        "--at-step",
+        type=int,
+        default=None,
+        help="with --from: fork every run at this step (0: from the namesake's prepared "
+        "state, where step and output may differ: another minimizer from the same start)",
     )
     sweep.set_defaults(handler=_sweep)
 

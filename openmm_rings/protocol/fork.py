@@ -16,6 +16,15 @@ uninterrupted run bit for bit, because a fork point is required to be
 - a step of which the source kept an exact (float64) frame; its wrapped positions
   rescale exactly as the unwrapped ones would, since rescaling wraps first.
 
+A fork at step 0 (``--at-step 0``) may also differ from its source in ``step`` and
+``output``: it adopts the source's prepared, quenched state and takes its own steps
+from there, so that two minimizers or two step sizes start from one state, equal to
+the last digit (two preparations agree only as far as their platform repeats itself, and
+at 100 rings a difference in the seventh digit moves rho_J by ~2 %). Such a fork is no
+continuation of an uninterrupted run (its quench was the source's), and
+``forked_from.json`` lists the sections it differs in. Its ``step.ftol`` may not be
+tighter than the source's, which its quenched state was converged to.
+
 Only what the source's checkpoint counted is read, so a source that is still running
 can be forked from. The directory is built under a temporary name and renamed into
 place: an interrupted fork leaves nothing a later run would trust. The new directory
@@ -40,6 +49,9 @@ from openmm_rings.protocol.schedule import Cursor
 
 SHARED_SECTIONS = ("system", "initial", "step", "output")
 """Protocol sections that must be equal for two runs to share steps."""
+
+START_SECTIONS = ("system", "initial")
+"""Protocol sections that must be equal for two runs to share their prepared state."""
 
 
 @dataclass
@@ -113,6 +125,9 @@ class ForkPlan:
     rows, labels, frames
         The source's observables and frames (cut to its checkpoint) and the new
         schedule's labels of the shared steps (:func:`shared_prefix`).
+    differs : list of str
+        Sections the protocols differ in (``step``, ``output``; a fork at step 0 only),
+        empty for a fork that continues its source.
     """
 
     run: Run
@@ -123,6 +138,7 @@ class ForkPlan:
     rows: dict
     labels: dict
     frames: dict
+    differs: list
 
 
 def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None):
@@ -146,14 +162,25 @@ def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None)
     stored = record.protocol
     protocol = load_protocol(protocol_path)
     adopt_seed(protocol, protocol_path, stored)
-    for section in SHARED_SECTIONS:
-        if protocol[section] != stored[section]:
-            raise ParameterError(
-                "--from",
-                f"{protocol_path} and {source} differ in '{section}' "
-                f"({_difference(protocol[section], stored[section])}); a fork shares "
-                f"{', '.join(SHARED_SECTIONS)} with its source",
-            )
+    differs = [s for s in SHARED_SECTIONS if protocol[s] != stored[s]]
+    if differs and (at_step != 0 or any(s in START_SECTIONS for s in differs)):
+        section = differs[0]
+        start = (
+            "; they share the prepared state: --at-step 0 starts from it"
+            if not any(s in START_SECTIONS for s in differs) else ""
+        )
+        raise ParameterError(
+            "--from",
+            f"{protocol_path} and {source} differ in '{section}' "
+            f"({_difference(protocol[section], stored[section])}); a fork shares "
+            f"{', '.join(SHARED_SECTIONS)} with its source{start}",
+        )
+    if "step" in differs and protocol["step"]["ftol"] < stored["step"]["ftol"]:
+        raise ParameterError(
+            "step.ftol",
+            f"must be >= {stored['step']['ftol']:g}, the tolerance {source}'s quenched "
+            f"state was converged to (got {protocol['step']['ftol']:g})",
+        )
     meta = record.checkpoint_record[1]
     if meta["protocol_sha256"] != protocol_hash(stored):
         raise ParameterError("--from", f"{source}: checkpoint and protocol.yaml disagree")
@@ -163,8 +190,12 @@ def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None)
         raise ParameterError("--from", f"{source} kept no exact frames (output.precise_frames)")
     run = Run(protocol, directory, platform)
     points, labels = shared_prefix(run, rows, frames["step"])
+    if differs:  # only the prepared state is shared
+        points, labels = [p for p in points if p.step == 0], {0: labels[0]}
     point = _choose(points, at_step, source)
-    return ForkPlan(run, source, meta["protocol_sha256"], points, point, rows, labels, frames)
+    return ForkPlan(
+        run, source, meta["protocol_sha256"], points, point, rows, labels, frames, differs
+    )
 
 
 def fork(protocol_path, directory, source, at_step=None, platform=None):
@@ -179,7 +210,8 @@ def fork(protocol_path, directory, source, at_step=None, platform=None):
     source : str or Path
         A run directory (finished or not).
     at_step : int, optional
-        The step to fork at; by default the last fork point of the shared prefix.
+        The step to fork at; by default the last fork point of the shared prefix. 0
+        also allows ``step`` and ``output`` to differ (the module docstring).
     platform : str, optional
         Passed to the returned run.
 
@@ -192,8 +224,10 @@ def fork(protocol_path, directory, source, at_step=None, platform=None):
     ------
     ParameterError
         ``--from`` when the source holds no run or the protocols differ in a shared
-        section (named); ``--at-step`` when the step is no fork point (the allowed
-        ones are listed); ``--out`` when the directory is not empty.
+        section (named; at step 0 ``step`` and ``output`` may differ); ``step.ftol``
+        when a fork at step 0 would tighten the tolerance its adopted state was
+        converged to; ``--at-step`` when the step is no fork point (the allowed ones
+        are listed); ``--out`` when the directory is not empty.
     """
     directory = Path(directory)
     if holds_files(directory):
@@ -252,6 +286,7 @@ def _write(plan):
         "step": n,
         "rows": n_rows,
         "frames": int(len(kept)),
+        "differs_in": plan.differs,
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
     io.atomic_write_text(run.directory / FORK_FILE, json.dumps(origin, indent=2))

@@ -6,7 +6,10 @@ not started yet as a fork (:func:`openmm_rings.protocol.fork.fork`) of the same-
 of the old sweep directory, at the last step both share that ends a leg or a checkpoint
 interval and has an exact frame; the sweep then resumes the forks. A fork continues its
 source bit for bit on the same platform, so the new sweep holds what running it from the
-start would hold, without the shared steps' cost.
+start would hold, without the shared steps' cost. With ``--at-step 0`` each run starts
+from its namesake's prepared state instead, and may differ from it in ``step`` and
+``output`` (:mod:`openmm_rings.protocol.fork`): another minimizer or step size from the
+same starts.
 """
 
 import tempfile
@@ -20,7 +23,7 @@ from openmm_rings.protocol.fork import fork
 from openmm_rings.protocol.prepare import holds_files
 
 
-def fork_runs(sweep, directory, source):
+def fork_runs(sweep, directory, source, at_step=None):
     """Fork every run of ``sweep`` not yet in ``directory`` from its namesake in ``source``.
 
     Parameters
@@ -31,6 +34,10 @@ def fork_runs(sweep, directory, source):
     source : str or Path
         The old sweep directory (its runs finished or not; only what their checkpoints
         counted is read).
+    at_step : int, optional
+        Fork every run at this step (``sweep --at-step``); 0 starts each from its
+        namesake's prepared state even where ``step`` or ``output`` differ (a
+        minimizer or step-size comparison from the same starts).
 
     Returns
     -------
@@ -38,7 +45,8 @@ def fork_runs(sweep, directory, source):
         Per run: its name, the step it was forked at (None if it was not) and why not
         (empty when forked): started already, no run of that name in ``source``, or the
         fork's own error (the protocols differ in a shared section; step 0 is then still
-        shared when only the schedule differs).
+        shared when only the schedule differs, or, with ``at_step=0``, the step or
+        output section).
     """
     directory, source = Path(directory), Path(source)
     directory.mkdir(parents=True, exist_ok=True)
@@ -55,7 +63,7 @@ def fork_runs(sweep, directory, source):
             path = Path(tmp) / PROTOCOL_FILE
             path.write_text(yaml.safe_dump(run.protocol, sort_keys=False))
             try:
-                forked = fork(path, target, origin)
+                forked = fork(path, target, origin, at_step)
             except ParameterError as error:
                 out.append((run.name, None, str(error)))
                 continue

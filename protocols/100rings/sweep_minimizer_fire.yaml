@@ -8,7 +8,8 @@
 # with analysis/first_compressions.py (docs/reproduction.md, "Where we differ" item 8).
 # Cost: FIRE takes 5,000-200,000 iterations a step at this size (FINDINGS.md), hours a run
 # on one CPU core; on a GPU (CUDA, double precision) far less. Resumable: rerun the same
-# command and finished runs are skipped, stopped ones resume from their checkpoints.
+# command and finished runs are skipped, stopped ones resume from their checkpoints
+# (one a step: near jamming a FIRE step can take an hour on one core).
 #
 #   openmm-rings sweep protocols/100rings/sweep_minimizer_fire.yaml --out /work/runs/fire_100
 name: minimizer_fire_100rings
@@ -20,7 +21,7 @@ base:
          minimizer: {method: fire, polish: none, max_iterations: 1000000}}
   schedule:
     - {to: 0.110}
-  output: {every: 0, turning_points: true, jamming_frames: true, checkpoint_every: 5}
+  output: {every: 0, turning_points: true, jamming_frames: true, checkpoint_every: 1}
 axes:
   system: [M0, K30, P30]
 retries: 1

@@ -122,6 +122,49 @@ def test_fork_refuses_a_protocol_that_differs_in_a_shared_section(
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert "--from" in err and f"differ in '{section}'" in err
+    # only the prepared state can be shared, and only where system and initial agree
+    assert ("--at-step 0 starts from it" in err) == (section != "system")
+    assert main(argv + ["--at-step", "0"]) == (2 if section == "system" else 0)
+    assert not (tmp_path / ".f.fork-partial").exists()
+
+
+def test_a_fork_at_step_0_takes_its_own_steps_from_the_source_start(runs, tmp_path, capsys):
+    """Another step size from the source's prepared state: the fork holds what the new
+    protocol run from the start holds (its quench is the same minimization), bit for
+    bit, and names the section it differs in."""
+    other = tmp_path / "other.yaml"
+    other.write_text(BRANCH.replace("alpha: 0.99", "alpha: 0.98"))
+    assert main(["run", str(other), "--out", str(tmp_path / "whole")]) == 0
+    capsys.readouterr()
+    argv = ["run", str(other), "--out", str(tmp_path / "fork"), "--from", str(runs / "source"),
+            "--at-step", "0"]
+    assert main(argv) == 0
+    assert "at step 0 (its prepared state; this protocol differs in step)" in (
+        capsys.readouterr().out)
+    origin = json.loads((tmp_path / "fork" / "forked_from.json").read_text())
+    assert origin["step"] == 0 and origin["differs_in"] == ["step"]
+    forked = read_observables(tmp_path / "fork" / "observables.csv")
+    whole = read_observables(tmp_path / "whole" / "observables.csv")
+    source = read_observables(runs / "source" / "observables.csv")
+    assert forked["rho"][1] != source["rho"][1]  # its own steps: 2 %, not 1 %
+    for column in COMPARED:
+        np.testing.assert_array_equal(forked[column], whole[column], err_msg=column)
+    a, b = read_frames(tmp_path / "fork" / "trajectory.nc"), read_frames(runs / "source" /
+                                                                           "trajectory.nc")
+    np.testing.assert_array_equal(a["positions"][0], b["positions"][0])
+    exact = json.loads((runs / "fork" / "forked_from.json").read_text())
+    assert exact["differs_in"] == []
+
+
+def test_a_fork_at_step_0_may_not_tighten_the_tolerance(runs, tmp_path, capsys):
+    other = tmp_path / "other.yaml"
+    other.write_text(BRANCH.replace("alpha: 0.99", "alpha: 0.99, ftol: 1.0e-9"))
+    argv = ["run", str(other), "--out", str(tmp_path / "f"), "--from", str(runs / "source"),
+            "--at-step", "0"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "step.ftol" in err and "must be >= 1e-07" in err and "got 1e-09" in err
+    assert not (tmp_path / "f").exists()
 
 
 def test_fork_needs_a_run_directory(runs, tmp_path, capsys):

@@ -93,3 +93,36 @@ def test_the_cli_forks_then_runs_the_sweep(sweeps, capsys):
     fresh = read_observables(tmp / "fresh" / "seed-2" / "observables.csv")
     np.testing.assert_array_equal(read_observables(out / "seed-2" / "observables.csv")["E"],
                                   fresh["E"])
+
+
+def test_sweep_at_step_needs_from(sweeps, capsys):
+    from openmm_rings.cli import main
+
+    tmp, _ = sweeps
+    code = main(["sweep", str(tmp / "new_spec" / "sweep.yaml"), "--out", str(tmp / "x"),
+                 "--at-step", "0"])
+    assert code == 2 and "--at-step" in capsys.readouterr().err
+    assert not (tmp / "x").exists()
+
+
+def test_sweep_at_step_0_starts_each_run_from_its_namesakes_prepared_state(sweeps, tmp_path):
+    """Another minimizer for every run (FIRE without the second-order stage), from the
+    old sweep's starts: refused without ``at_step``, then forked at step 0 and run."""
+    tmp, _ = sweeps
+    spec = tmp_path / "spec"
+    _sweep(spec, 0.6, [1, 2])
+    base = (spec / "base.yaml").read_text().replace(
+        "platform: Reference}", "platform: Reference, minimizer: {polish: none}}")
+    (spec / "base.yaml").write_text(base)
+    other = load_sweep(spec / "sweep.yaml")
+    refused = fork_runs(other, tmp_path / "runs", tmp / "old")
+    assert all(step is None and "differ in 'step'" in why for _, step, why in refused)
+    forked = fork_runs(other, tmp_path / "runs", tmp / "old", at_step=0)
+    assert [(step, why) for _, step, why in forked] == [(0, ""), (0, "")]
+    _run_all(other, tmp_path / "runs")
+    for run in other.runs:
+        new, old = (io.read_frames(d / run.name / "trajectory.nc")
+                    for d in (tmp_path / "runs", tmp / "old"))
+        np.testing.assert_array_equal(new["positions"][0], old["positions"][0])
+        rows = read_observables(tmp_path / "runs" / run.name / "observables.csv")
+        assert rows["rho"][-1] == pytest.approx(0.6) and rows["converged"].all()
