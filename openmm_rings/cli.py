@@ -256,7 +256,7 @@ def _sweep(args):
 def _run_line(directory):
     """The state of a run directory and one line on it, or None when it is not one."""
     from openmm_rings.io.layout import PROTOCOL_FILE, STATUS_FILE
-    from openmm_rings.io.rundir import RunRecord, run_status
+    from openmm_rings.io.rundir import RunRecord, read_fork_origin, run_status
 
     record = RunRecord(directory)
     resume = f"resume: openmm-rings run {directory / PROTOCOL_FILE} --out {directory} --resume"
@@ -286,7 +286,10 @@ def _run_line(directory):
         line += f", updated {status['updated']}"
     if state == "failed" and "error" in status:
         line += f" ({status['error']})"
-    if state in ("failed", "stopped"):
+    if state == "forked":
+        origin = read_fork_origin(directory)
+        line += f"; forked from {origin['source']} at step {origin['step']}, not run since"
+    if state in ("failed", "stopped", "forked"):
         line += f"; {resume}"
     return state, line
 
@@ -429,7 +432,7 @@ def build_parser():
 
     status = commands.add_parser(
         "status",
-        help="the state of run directories (running, stopped, done, failed) and of every "
+        help="the state of run directories (running, stopped, forked, done, failed) and of every "
         "run of a sweep directory",
     )
     status.add_argument("runs", nargs="+", metavar="RUN_DIR",

@@ -62,15 +62,19 @@ def run_status(directory):
     -------
     str
         ``done``; ``failed`` (stopped by an error or a signal; resumable); ``running``
-        (a process holds the directory's lock); ``stopped`` (``status.json`` says
-        running but no process holds the lock: killed, resumable); ``pending``
-        (nothing started).
+        (a process holds the directory's lock); ``forked`` (written by a fork and not
+        run past its fork step: a sweep runs it in turn, ``--resume`` alone);
+        ``stopped`` (``status.json`` says running but no process holds the lock:
+        killed, resumable); ``pending`` (nothing started).
     """
     locked = is_locked(directory)
     if not (Path(directory) / STATUS_FILE).exists():
         return "running" if locked else "pending"
-    status = read_status(directory)["status"]
-    return "stopped" if status == "running" and not locked else status
+    status = read_status(directory)
+    if status["status"] != "running" or locked:
+        return status["status"]
+    origin = read_fork_origin(directory)
+    return "forked" if origin is not None and status.get("steps") == origin["step"] else "stopped"
 
 
 class RunRecord:

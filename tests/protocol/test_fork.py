@@ -156,6 +156,25 @@ def test_a_fork_at_step_0_takes_its_own_steps_from_the_source_start(runs, tmp_pa
     assert exact["differs_in"] == []
 
 
+def test_status_tells_a_fork_not_run_yet_from_a_stopped_run(runs, tmp_path, capsys):
+    """A fork writes its directory and leaves it to the caller (a sweep runs its forks
+    one after another): until it takes a step past the fork it is "forked", not
+    "stopped"; one step later, killed, it is stopped."""
+    from openmm_rings.io.rundir import run_status
+
+    out = tmp_path / "f"
+    fork(runs / "branch.yaml", out, runs / "source", at_step=20)
+    assert run_status(out) == "forked"
+    assert main(["status", str(out)]) == 0
+    line = capsys.readouterr().out
+    assert f"{out}: forked, step 20/" in line
+    assert f"forked from {(runs / 'source').resolve()} at step 20, not run since" in line
+    assert f"--out {out} --resume" in line
+    status = json.loads((out / "status.json").read_text())
+    (out / "status.json").write_text(json.dumps({**status, "steps": 24}))
+    assert run_status(out) == "stopped"
+
+
 def test_a_fork_at_step_0_may_not_tighten_the_tolerance(runs, tmp_path, capsys):
     other = tmp_path / "other.yaml"
     other.write_text(BRANCH.replace("alpha: 0.99", "alpha: 0.99, ftol: 1.0e-9"))
