@@ -87,10 +87,12 @@ def _validate(args):
         plan = plan_fork(args.protocol, args.source, at_step=args.at_step)
         shared, counted = max(plan.labels), len(plan.rows["step"]) - 1
         steps = ", ".join(str(p.step) for p in plan.points)
+        adopted = (f" (its prepared state; this protocol differs in {', '.join(plan.differs)})"
+                   if plan.differs else "")
         print(
             f"--from {args.source}: shares {shared} of the {counted} steps its checkpoint "
             f"counts; possible starts: {steps}. "
-            f"A fork starts at step {plan.point.step}, "
+            f"A fork starts at step {plan.point.step}{adopted}, "
             f"{_to_go(run.total_steps, plan.point.step, plan.point.cursor)}."
         )
     return 0

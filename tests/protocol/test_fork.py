@@ -141,6 +141,9 @@ def test_a_fork_at_step_0_takes_its_own_steps_from_the_source_start(runs, tmp_pa
     assert main(argv) == 0
     assert "at step 0 (its prepared state; this protocol differs in step)" in (
         capsys.readouterr().out)
+    assert main(["validate", str(other), "--from", str(runs / "source"), "--at-step", "0"]) == 0
+    assert ("possible starts: 0. A fork starts at step 0 (its prepared state; this protocol "
+            "differs in step)") in capsys.readouterr().out
     origin = json.loads((tmp_path / "fork" / "forked_from.json").read_text())
     assert origin["step"] == 0 and origin["differs_in"] == ["step"]
     forked = read_observables(tmp_path / "fork" / "observables.csv")
