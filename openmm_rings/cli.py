@@ -87,15 +87,20 @@ def _validate(args):
         plan = plan_fork(args.protocol, args.source, at_step=args.at_step)
         shared, counted = max(plan.labels), len(plan.rows["step"]) - 1
         steps = ", ".join(str(p.step) for p in plan.points)
-        adopted = (f" (its prepared state; this protocol differs in {', '.join(plan.differs)})"
-                   if plan.differs else "")
         print(
             f"--from {args.source}: shares {shared} of the {counted} steps its checkpoint "
             f"counts; possible starts: {steps}. "
-            f"A fork starts at step {plan.point.step}{adopted}, "
+            f"A fork starts at step {plan.point.step}{_adopted(plan.differs)}, "
             f"{_to_go(run.total_steps, plan.point.step, plan.point.cursor)}."
         )
     return 0
+
+
+def _adopted(differs):
+    """What a fork at step 0 under other sections adopts (``""`` for a continuation)."""
+    if not differs:
+        return ""
+    return f" (its prepared state; this protocol differs in {', '.join(differs)})"
 
 
 def _to_go(total, step, cursor):
@@ -166,10 +171,9 @@ def _run(args):
 
         origin = run.forked_from
         _, meta = load_checkpoint(run.directory / CHECKPOINT_FILE)
-        adopted = (f" (its prepared state; this protocol differs in "
-                   f"{', '.join(origin['differs_in'])})" if origin.get("differs_in") else "")
         print(
-            f"{args.out}: forked from {args.source} at step {origin['step']}{adopted}; "
+            f"{args.out}: forked from {args.source} at step {origin['step']}"
+            f"{_adopted(origin.get('differs_in'))}; "
             f"{_to_go(run.total_steps, origin['step'], meta['cursor'])}"
         )
     else:

@@ -163,12 +163,11 @@ def plan_fork(protocol_path, source, directory=".", at_step=None, platform=None)
     protocol = load_protocol(protocol_path)
     adopt_seed(protocol, protocol_path, stored)
     differs = [s for s in SHARED_SECTIONS if protocol[s] != stored[s]]
-    if differs and (at_step != 0 or any(s in START_SECTIONS for s in differs)):
+    start_shared = not any(s in START_SECTIONS for s in differs)
+    if differs and (at_step != 0 or not start_shared):
         section = differs[0]
-        start = (
-            "; they share the prepared state: --at-step 0 starts from it"
-            if not any(s in START_SECTIONS for s in differs) else ""
-        )
+        start = "; they share the prepared state: --at-step 0 starts from it"
+        start = start if start_shared else ""
         raise ParameterError(
             "--from",
             f"{protocol_path} and {source} differ in '{section}' "
