@@ -49,6 +49,30 @@ from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
 from openmm_rings.protocol.step import quasistatic_step
 
 
+def _interruption(err):
+    """The KeyboardInterrupt that ``err`` is, or was raised from (None if neither).
+
+    Parameters
+    ----------
+    err : BaseException
+        What ended a run.
+
+    Returns
+    -------
+    KeyboardInterrupt or None
+        ``err`` itself, or the first KeyboardInterrupt in its ``__cause__`` /
+        ``__context__`` chain (a C extension such as OpenMM's SWIG wrapper turns an
+        interrupt raised inside it into a SystemError whose cause is the interrupt).
+    """
+    seen = set()
+    while err is not None and id(err) not in seen:
+        if isinstance(err, KeyboardInterrupt):
+            return err
+        seen.add(id(err))
+        err = err.__cause__ or err.__context__
+    return None
+
+
 class Run(RunFiles):
     """A protocol bound to a run directory.
 
@@ -198,10 +222,18 @@ class Run(RunFiles):
                 state = self._state = self._begin(minimizer)
             self._walk(state, minimizer, progress)
         except BaseException as err:
-            error = f"{type(err).__name__}: {err}" if str(err) else type(err).__name__
-            if isinstance(err, KeyboardInterrupt):
-                error = f"interrupted by {err}" if str(err) else "interrupted (KeyboardInterrupt)"
+            interrupt = _interruption(err)
+            if interrupt is None:
+                error = f"{type(err).__name__}: {err}" if str(err) else type(err).__name__
+            else:
+                error = (f"interrupted by {interrupt}" if str(interrupt)
+                         else "interrupted (KeyboardInterrupt)")
             self._write_failure(state, error)
+            if interrupt is not None and interrupt is not err:
+                # A signal handler's KeyboardInterrupt raised inside an OpenMM (SWIG)
+                # call comes back wrapped, as a SystemError caused by it: it is still
+                # the stop the user asked for, so the CLI must see it as one (exit 130).
+                raise KeyboardInterrupt(*interrupt.args) from err
             raise
         finally:
             with STATUS_LOCK:

@@ -89,6 +89,52 @@ def test_an_exception_mid_run_says_failed_with_its_reason(tiny_protocol, tmp_pat
     assert read_observables(out / "observables.csv")["step"][-1] == 53
 
 
+def test_a_sigterm_that_openmm_wraps_in_a_system_error_is_still_a_sigterm(
+    tiny_protocol, tmp_path, monkeypatch, capsys
+):
+    """The CLI's SIGTERM handler raises KeyboardInterrupt wherever the main thread is;
+    inside an OpenMM (SWIG) call it comes back as a SystemError caused by it."""
+    import openmm_rings.protocol.runner as runner
+
+    step = runner.quasistatic_step
+    calls = []
+
+    def wrapped_stop(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 5:
+            try:
+                raise KeyboardInterrupt("SIGTERM")
+            except KeyboardInterrupt as stop:
+                raise SystemError("<built-in function Vec3> returned a result with an "
+                                  "exception set") from stop
+        return step(*args, **kwargs)
+
+    out = tmp_path / "run"
+    with monkeypatch.context() as patch:
+        patch.setattr(runner, "quasistatic_step", wrapped_stop)
+        assert main(["run", str(tiny_protocol), "--out", str(out)]) == 130
+    assert "openmm-rings: interrupted by SIGTERM; continue" in capsys.readouterr().err
+    status = _status(out)
+    assert status["status"] == "failed" and status["error"] == "interrupted by SIGTERM"
+    assert status["steps"] == 4
+    assert main(["run", str(tiny_protocol), "--out", str(out), "--resume"]) == 0
+    assert _status(out)["status"] == "done"
+
+
+def test_an_error_with_no_interrupt_in_its_chain_keeps_its_own_name():
+    from openmm_rings.protocol.runner import _interruption
+
+    try:
+        try:
+            raise ValueError("inner")
+        except ValueError as inner:
+            raise SystemError("outer") from inner
+    except SystemError as err:
+        assert _interruption(err) is None
+    stop = KeyboardInterrupt("SIGINT")
+    assert _interruption(stop) is stop
+
+
 def test_a_failure_before_the_run_begins_writes_no_status(tiny_protocol, tmp_path, monkeypatch):
     import openmm_rings.protocol.runner as runner
 
