@@ -202,7 +202,10 @@ def _report_resume(run, out):
 
     checkpoint = run.directory / CHECKPOINT_FILE
     if not checkpoint.exists():
-        print(f"{out}: no checkpoint yet (stopped before step 0 was written): starting afresh")
+        equilibration = _equilibration_text(run.directory)
+        print(f"{out}: stopped before step 0 was written: "
+              + (f"the equilibration resumes from {equilibration}" if equilibration
+                 else "no checkpoint yet, starting afresh"))
         return
     step = load_checkpoint(checkpoint)[1]["cursor"]["step"]
     try:
@@ -259,6 +262,20 @@ def _sweep(args):
     return 0 if counts["done"] == len(rows) else 1
 
 
+def _equilibration_text(directory):
+    """'<t> tau (<n> steps)' of a run directory's equilibration checkpoint, or ''."""
+    from openmm_rings.io import load_checkpoint
+    from openmm_rings.io.layout import EQUILIBRATION_CHECKPOINT_FILE
+    from openmm_rings.io.rundir import read_protocol
+
+    path = Path(directory) / EQUILIBRATION_CHECKPOINT_FILE
+    if not path.is_file():
+        return ""
+    steps = load_checkpoint(path)[1]["steps"]
+    timestep = read_protocol(directory)["initial"]["timestep"]
+    return f"{steps * timestep:g} tau ({steps} steps)"
+
+
 def _run_line(directory):
     """The state of a run directory and one line on it, or None when it is not one."""
     from openmm_rings.io.layout import PROTOCOL_FILE, STATUS_FILE
@@ -270,8 +287,11 @@ def _run_line(directory):
         if (directory / STATUS_FILE).is_file() and (directory / PROTOCOL_FILE).is_file():
             # Stopped before its first step was written (while equilibrating).
             state = run_status(directory)
+            equilibration = _equilibration_text(directory)
             return state, (f"{directory}: {state} before step 0 "
-                           f"({record.status.get('error', 'no steps yet')}); {resume}")
+                           f"({record.status.get('error', 'no steps yet')})"
+                           + (f", equilibration checkpoint at {equilibration}"
+                              if equilibration else "") + f"; {resume}")
         return None
     state, status, rows = record.state, record.status, record.observables
     line = f"{directory}: {state}"

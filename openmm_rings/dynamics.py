@@ -94,6 +94,46 @@ class Equilibration:
         return out
 
 
+SEGMENT_STEPS = 100_000
+"""Time steps per segment of a long equilibration (whole intervals, at least one).
+
+Each segment runs in a Context of its own, its noise seeded from (seed, segment), and a
+checkpoint can be taken at its end: a run resumed from one repeats the uninterrupted run
+exactly on a deterministic platform (CPU with one thread, Reference). 1e5 steps is
+minutes at 10^4 monomers on one core and a second on a GPU, where a new Context costs
+about a second."""
+
+
+@dataclass(frozen=True, eq=False)
+class DynamicsCheckpoint:
+    """The state of an equilibration at the end of a segment.
+
+    Attributes
+    ----------
+    positions : ndarray, shape (N, 3)
+        Coordinates as integrated (not wrapped), z = 0.
+    velocities : ndarray, shape (N, 3)
+        Velocities (sigma / tau), z = 0.
+    origin : ndarray, shape (N, 3)
+        The starting coordinates the travel is measured from (not wrapped).
+    steps : int
+        Time steps taken.
+    wall_s : float
+        Wall time spent so far (s), over every process that ran it.
+    """
+
+    positions: np.ndarray
+    velocities: np.ndarray
+    origin: np.ndarray
+    steps: int
+    wall_s: float
+
+    def arrays(self):
+        """The arrays to store (float64)."""
+        return {"positions": self.positions, "velocities": self.velocities,
+                "origin": self.origin}
+
+
 def equilibrate(
     assembly,
     positions,
@@ -107,6 +147,8 @@ def equilibrate(
     center_travel=0.0,
     max_duration=1e5,
     progress=None,
+    resume=None,
+    checkpoint=None,
 ):
     """Run 2-D Langevin dynamics at fixed box, for a time or until the rings have moved.
 
@@ -114,7 +156,7 @@ def equilibrate(
     ----------
     assembly : openmm_rings.Assembly
     positions : ndarray, shape (N, 3)
-        Starting coordinates, z = 0.
+        Starting coordinates, z = 0 (also with ``resume``: they set the ring diameter).
     box_length : float
     duration : float
         Simulated time (tau); ``round(duration / timestep)`` steps. With
@@ -124,7 +166,8 @@ def equilibrate(
         do not depend on gamma; the time to decorrelate does (a ring of n monomers
         diffuses with D = k_B T / (n gamma) while free).
     seed : int
-        Seeds the initial velocities and the integrator's noise.
+        Seeds the initial velocities and the integrator's noise (segment 0 with
+        ``seed`` itself, segment k > 0 with a seed drawn from (seed, k)).
     platform_name : str, optional
         OpenMM platform. Default: the fastest for dynamics (:func:`dynamics_platform`:
         CUDA, else CPU): dynamics needs no double precision, the quench that follows
@@ -137,6 +180,12 @@ def equilibrate(
         stops with ``reached = False``.
     progress : callable, optional
         Called as ``progress(time, center_rms / ring_diameter)`` after each interval.
+    resume : DynamicsCheckpoint, optional
+        Go on from the end of a segment of this same equilibration (same arguments).
+    checkpoint : callable, optional
+        Called with a :class:`DynamicsCheckpoint` at the end of each segment
+        (:data:`SEGMENT_STEPS`) that the run goes on past (a fixed ``duration`` longer
+        than a segment is run a segment at a time too).
 
     Returns
     -------
@@ -150,37 +199,76 @@ def equilibrate(
         final = wrap(np.asarray(positions, dtype=float), box_length)
         return Equilibration(final, 0.0, 0, 0.0, diameter, float(center_travel), True,
                              platform_name, time.perf_counter() - start)
-    n = assembly.n_monomers
-    integrator = langevin_2d_integrator(temperature, friction, timestep)
-    integrator.setRandomNumberSeed(int(seed % 2**31))
-    context = platform.create_context(assembly.to_openmm(box_length), integrator, platform_name)
-    platform.set_configuration(context, positions, box_length)
-    origin = _continuous(context)
-    mask = np.zeros((n, 3))
-    mask[:, :2] = 1.0
-    integrator.setPerDofVariableByName("mask", mask)
-    rng = np.random.default_rng(seed)
-    velocities = np.zeros((n, 3))
-    velocities[:, :2] = rng.normal(
-        scale=math.sqrt(temperature / assembly.constants.mass), size=(n, 2)
-    )
-    velocities[:, :2] -= velocities[:, :2].mean(axis=0)
-    context.setVelocities(velocities)
-    steps, limit = 0, int(round(max_duration / timestep))
+    system = assembly.to_openmm(box_length)
+    fixed = center_travel == 0  # a fixed duration, itself cut into segments if long
+    interval = min(chunk, SEGMENT_STEPS) if fixed else chunk
+    segment_steps = interval * max(1, round(SEGMENT_STEPS / interval))
+    limit = int(round(max_duration / timestep))
+    if resume is None:
+        current, velocities, steps, spent = positions, _initial_velocities(
+            assembly, temperature, seed), 0, 0.0
+    else:
+        current, velocities, steps, spent = (resume.positions, resume.velocities,
+                                             resume.steps, resume.wall_s)
+    origin = None if resume is None else resume.origin
     while True:
-        integrator.step(chunk)
-        steps += chunk
-        rms = _center_rms(assembly, _continuous(context) - origin)
-        if progress is not None:
-            progress(steps * timestep, rms / diameter)
-        if rms >= center_travel * diameter or steps + chunk > limit:
+        integrator = langevin_2d_integrator(temperature, friction, timestep)
+        integrator.setRandomNumberSeed(_segment_seed(seed, steps // segment_steps))
+        context = platform.create_context(system, integrator, platform_name)
+        platform.set_configuration(context, current, box_length)
+        if origin is None:
+            origin = _continuous(context)
+        mask = np.zeros((assembly.n_monomers, 3))
+        mask[:, :2] = 1.0
+        integrator.setPerDofVariableByName("mask", mask)
+        context.setVelocities(velocities)
+        while True:
+            taken = min(interval, chunk - steps) if fixed else interval
+            integrator.step(taken)
+            steps += taken
+            rms = _center_rms(assembly, _continuous(context) - origin)
+            if progress is not None:
+                progress(steps * timestep, rms / diameter)
+            done = steps >= chunk if fixed else (rms >= center_travel * diameter
+                                                 or steps + chunk > limit)
+            if done or steps % segment_steps == 0:
+                break
+        if done:
             break
+        state = context.getState(getPositions=True, getVelocities=True)
+        current = np.asarray(state.getPositions(asNumpy=True).value_in_unit(
+            openmm.unit.nanometer))
+        velocities = np.asarray(state.getVelocities(asNumpy=True).value_in_unit(
+            openmm.unit.nanometer / openmm.unit.picosecond))
+        if checkpoint is not None:
+            checkpoint(DynamicsCheckpoint(current, velocities, origin, steps,
+                                          spent + time.perf_counter() - start))
     platform.read_evaluation(context)  # raises on a broken bond or a non-finite state
     final = wrap(_continuous(context), box_length)
     final[:, 2] = 0.0
     return Equilibration(final, steps * timestep, steps, rms, diameter, float(center_travel),
                          bool(rms >= center_travel * diameter), platform_name,
-                         time.perf_counter() - start)
+                         spent + time.perf_counter() - start)
+
+
+def _initial_velocities(assembly, temperature, seed):
+    """Maxwell-Boltzmann velocities in x and y at ``temperature``, no net momentum, (N, 3)."""
+    rng = np.random.default_rng(seed)
+    velocities = np.zeros((assembly.n_monomers, 3))
+    velocities[:, :2] = rng.normal(
+        scale=math.sqrt(temperature / assembly.constants.mass), size=(assembly.n_monomers, 2)
+    )
+    velocities[:, :2] -= velocities[:, :2].mean(axis=0)
+    return velocities
+
+
+def _segment_seed(seed, segment):
+    """The integrator seed of a segment, in [1, 2^31): ``seed`` mod 2^31 for the first
+    (as before segments existed), else one drawn from (seed, segment). Never 0, which
+    OpenMM reads as 'choose one at random' (a run of seed 0 would not repeat)."""
+    if segment == 0 and seed % 2**31:
+        return int(seed % 2**31)
+    return int(np.random.SeedSequence([int(seed), segment]).generate_state(1)[0] % (2**31 - 1)) + 1
 
 
 def dynamics_platform(present=None):

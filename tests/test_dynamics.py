@@ -85,6 +85,48 @@ def test_runs_until_the_ring_centres_have_travelled():
                                    "center_travel", "reached", "platform", "wall_s"}
 
 
+@pytest.mark.parametrize("travel, duration, stored_at", [
+    (100.0, 1.0, [400, 800]),  # intervals of 200 steps, 2 per segment, until max_duration
+    (0.0, 3.0, [200, 400]),  # a fixed 600 steps, cut into segments of 200
+])
+def test_an_equilibration_resumed_from_a_segment_repeats_the_uninterrupted_one(
+    monkeypatch, travel, duration, stored_at
+):
+    """Each segment runs in a Context of its own seeded from (seed, segment), so going
+    on from a stored segment end gives the uninterrupted run's state bit for bit."""
+    monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 400 if travel else 200)
+    assembly = Assembly.generate("M0", n_rings=4, mean_monomers=12, packing_fraction=0.2,
+                                 seed=2)
+    kwargs = dict(friction=0.2, seed=3, platform_name="Reference", center_travel=travel,
+                  max_duration=5.0)
+    stored = []
+    whole = equilibrate(assembly, assembly.positions, assembly.box_length, duration,
+                        checkpoint=stored.append, **kwargs)
+    assert [s.steps for s in stored] == stored_at
+    assert whole.steps == (1000 if travel else 600) and whole.reached == (travel == 0)
+    again = []
+    resumed = equilibrate(assembly, assembly.positions, assembly.box_length, duration,
+                          resume=stored[0], checkpoint=again.append, **kwargs)
+    assert [s.steps for s in again] == stored_at[1:]
+    assert np.array_equal(again[0].positions, stored[1].positions)
+    assert np.array_equal(again[0].velocities, stored[1].velocities)
+    assert np.array_equal(resumed.positions, whole.positions)
+    assert (resumed.steps, resumed.center_rms) == (whole.steps, whole.center_rms)
+    assert resumed.wall_s > stored[0].wall_s  # the wall time adds up over the processes
+    # Segment 0 keeps the run's own seed (a short run is what it was before segments);
+    # the others get seeds of their own, never 0 (OpenMM's 'choose at random').
+    seeds = [dynamics._segment_seed(3, k) for k in range(50)]
+    assert seeds[0] == 3 and len(set(seeds)) == 50 and 0 < min(seeds) and max(seeds) < 2**31
+    assert dynamics._segment_seed(0, 0) != 0 and dynamics._segment_seed(2**31, 0) != 0
+
+
+def test_seed_0_repeats_too():
+    assembly = Assembly.generate("M0", n_rings=4, mean_monomers=12, seed=2)
+    runs = [equilibrate(assembly, assembly.positions, assembly.box_length, 0.5, seed=0,
+                        platform_name="Reference").positions for _ in range(2)]
+    np.testing.assert_array_equal(runs[0], runs[1])
+
+
 def test_centre_displacement_and_diameter_against_constructed_values():
     """Rigid shifts (1, 0) and (0, 3) of two equal rings, less the mean drift (0.5, 1.5),
     are (0.5, -1.5) and (-0.5, 1.5): rms sqrt(0.5^2 + 1.5^2); a regular n-gon of circumradius R has

@@ -10,6 +10,10 @@ CHECKPOINT_FILE = "checkpoint.npz"
 STATUS_FILE = "status.json"
 EQUILIBRATION_FILE = "equilibration.json"
 """How the initial state was prepared: Langevin time, ring-centre travel, platform."""
+EQUILIBRATION_CHECKPOINT_FILE = "equilibration_checkpoint.npz"
+"""The Langevin state at the end of the last segment of an equilibration still going
+(removed once the quenched state is checkpointed): a stopped run's ``--resume`` goes on
+from it."""
 FORK_FILE = "forked_from.json"
 LOCK_FILE = ".lock"
 

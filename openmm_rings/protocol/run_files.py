@@ -2,7 +2,8 @@
 
 :class:`RunFiles` is the writing half of :class:`openmm_rings.protocol.runner.Run` (which
 inherits it): the resolved protocol and topology, the observables table and the two
-trajectory files (fed the same frames), the atomic checkpoint and ``status.json``. The
+trajectory files (fed the same frames), the atomic checkpoints (of the equilibration while
+it runs, then of the steps) and ``status.json``. The
 reading half of a run directory is :mod:`openmm_rings.io.rundir`.
 """
 
@@ -14,8 +15,11 @@ import time
 import yaml
 
 from openmm_rings import io
+from openmm_rings.dynamics import DynamicsCheckpoint
+from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
+    EQUILIBRATION_CHECKPOINT_FILE,
     EQUILIBRATION_FILE,
     GSD_FILE,
     OBSERVABLES_FILE,
@@ -35,7 +39,7 @@ STATUS_LOCK = threading.RLock()
 
 class RunFiles:
     """Writers of a run directory's files; needs ``directory``, ``protocol``, ``assembly``,
-    ``platform`` and ``total_steps`` on the instance."""
+    ``platform``, ``total_steps`` and ``upgraded_from`` on the instance."""
 
     def create(self):
         """Start the run directory: the resolved protocol, the topology and empty tables.
@@ -68,6 +72,27 @@ class RunFiles:
                   f"{record['duration']:g} tau, short of initial.center_travel = "
                   f"{record['center_travel']:g} ring diameters ({record['ring_diameter']:.3g});"
                   " the run goes on from this state", file=sys.stderr)
+
+    def _save_equilibration_state(self, state):
+        """equilibration_checkpoint.npz: where a stopped equilibration resumes
+        (a :class:`openmm_rings.dynamics.DynamicsCheckpoint`)."""
+        io.save_checkpoint(
+            self.directory / EQUILIBRATION_CHECKPOINT_FILE,
+            state.arrays(),
+            {"protocol_sha256": self.protocol_hash(), "steps": state.steps,
+             "wall_s": state.wall_s},
+        )
+
+    def _equilibration_state(self):
+        """The stored :class:`~openmm_rings.dynamics.DynamicsCheckpoint`, or None."""
+        path = self.directory / EQUILIBRATION_CHECKPOINT_FILE
+        if not path.exists():
+            return None
+        arrays, meta = io.load_checkpoint(path)
+        if meta["protocol_sha256"] not in self.protocol_hashes():
+            raise ParameterError("--resume", f"{path} belongs to another protocol")
+        return DynamicsCheckpoint(arrays["positions"], arrays["velocities"], arrays["origin"],
+                                  int(meta["steps"]), float(meta["wall_s"]))
 
     @staticmethod
     def _equilibration_progress(duration, travel):
@@ -148,6 +173,14 @@ class RunFiles:
     def protocol_hash(self):
         """:func:`protocol_hash` of this run's protocol."""
         return protocol_hash(self.protocol)
+
+    def protocol_hashes(self):
+        """The protocol hashes a stored state of this run may carry: its protocol's, and
+        on a ``--resume`` that added fields with their defaults, the stored protocol's."""
+        known = {self.protocol_hash()}
+        if self.upgraded_from is not None:
+            known.add(protocol_hash(self.upgraded_from))
+        return known
 
     def _write_status(self, cursor, unconverged, status, error=None):
         summary = {

@@ -27,6 +27,7 @@ from openmm_rings.dynamics import equilibrate
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
+    EQUILIBRATION_CHECKPOINT_FILE,
     LOCK_FILE,
     OBSERVABLES_FILE,
     PROTOCOL_FILE,
@@ -40,7 +41,6 @@ from openmm_rings.protocol.prepare import (
     build_assembly,
     holds_files,
     load_protocol,
-    protocol_hash,
     sets_field,
 )
 from openmm_rings.protocol.progress import Progress
@@ -327,6 +327,8 @@ class Run(RunFiles):
             center_travel=initial["center_travel"],
             max_duration=initial["max_equilibration_time"],
             progress=self._equilibration_progress if initial["center_travel"] > 0 else None,
+            resume=self._equilibration_state(),
+            checkpoint=self._save_equilibration_state,
         )
         self._write_equilibration(prepared)
         positions = prepared.positions
@@ -347,15 +349,13 @@ class Run(RunFiles):
         state["observables"].append(row)
         self.write_frame(state["trajectory"], state["positions"], row)
         self._checkpoint(state)
+        (self.directory / EQUILIBRATION_CHECKPOINT_FILE).unlink(missing_ok=True)
         minimizer.restart()
         return state
 
     def _restore(self):
         arrays, meta = io.load_checkpoint(self.directory / CHECKPOINT_FILE)
-        known = {self.protocol_hash()}
-        if self.upgraded_from is not None:
-            known.add(protocol_hash(self.upgraded_from))
-        if meta["protocol_sha256"] not in known:
+        if meta["protocol_sha256"] not in self.protocol_hashes():
             raise ParameterError("--resume", "the checkpoint belongs to another protocol")
         if not np.array_equal(arrays["ring_sizes"], self.assembly.ring_sizes):
             raise RuntimeError("checkpoint rings differ from the regenerated assembly")

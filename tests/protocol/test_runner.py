@@ -66,6 +66,50 @@ def test_preparation_runs_until_the_rings_have_travelled(tiny_protocol, tmp_path
     assert "equilibration:" in capsys.readouterr().err
 
 
+def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
+    tiny_protocol, tmp_path, monkeypatch, capsys
+):
+    """A long preparation (hours at 100 rings on a CPU) stores its Langevin state at
+    each segment's end; --resume goes on from there, and the run it makes is the
+    uninterrupted one's, bit for bit; the stored state goes once step 0 is checkpointed."""
+    from openmm_rings import dynamics
+    from openmm_rings.protocol.run_files import RunFiles
+
+    monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 400)  # two intervals of 200 steps
+    text = tiny_protocol.read_text().replace(
+        "initial: {equilibration_time: 1.0,",
+        "initial: {equilibration_time: 1.0, center_travel: 100.0, max_equilibration_time:"
+        " 5.0,")
+    text = text.replace("  - repeat: 2\n    legs: [{to: 0.5}, {to: 0.6}]\n", "")
+    protocol = _bad(tmp_path, text)
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    assert main(["run", str(protocol), "--out", str(whole)]) == 0
+    shown = RunFiles._equilibration_progress
+
+    def stop_at_3_tau(duration, travel):
+        shown(duration, travel)
+        if duration == pytest.approx(3.0):
+            raise KeyboardInterrupt("SIGTERM")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(RunFiles, "_equilibration_progress", staticmethod(stop_at_3_tau))
+        assert main(["run", str(protocol), "--out", str(cut)]) == 130
+    assert (cut / "equilibration_checkpoint.npz").exists()
+    assert not (cut / "checkpoint.npz").exists()
+    capsys.readouterr()
+    assert main(["status", str(cut)]) == 0
+    assert ("failed before step 0 (interrupted by SIGTERM), equilibration checkpoint at 2 tau "
+            "(400 steps)") in capsys.readouterr().out
+    assert main(["run", str(protocol), "--out", str(cut), "--resume"]) == 0
+    assert "the equilibration resumes from 2 tau (400 steps)" in capsys.readouterr().out
+    assert not (cut / "equilibration_checkpoint.npz").exists()
+    prepared = [json.loads((d / "equilibration.json").read_text()) for d in (whole, cut)]
+    assert prepared[0]["steps"] == prepared[1]["steps"] == 1000
+    assert prepared[0]["center_rms"] == prepared[1]["center_rms"]
+    frames = [read_frames(d / "trajectory.nc") for d in (whole, cut)]
+    assert np.array_equal(frames[0]["positions"], frames[1]["positions"])
+
+
 def test_trajectory_opens_with_mdtraj_and_matches_observables(finished_run):
     traj = mdtraj.load(str(finished_run / "trajectory.nc"), top=str(finished_run / "topology.psf"))
     frames = read_frames(finished_run / "trajectory.nc")
