@@ -312,6 +312,7 @@ class Run(RunFiles):
         # The tables are created only once the initial state exists, so that a run
         # stopped during equilibration starts afresh on --resume.
         self._write_description()
+        self._write_status(self.schedule.start(), 0, "running")  # also over a failed try's
         initial = self.protocol["initial"]
         assembly = self.assembly
         prepared = equilibrate(

@@ -100,7 +100,15 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     assert main(["status", str(cut)]) == 0
     assert ("failed before step 0 (interrupted by SIGTERM), equilibration checkpoint at 2 tau "
             "(400 steps)") in capsys.readouterr().out
-    assert main(["run", str(protocol), "--out", str(cut), "--resume"]) == 0
+    seen = []
+
+    def watching(duration, travel):
+        seen.append(json.loads((cut / "status.json").read_text())["status"])
+
+    with monkeypatch.context() as patch:
+        patch.setattr(RunFiles, "_equilibration_progress", staticmethod(watching))
+        assert main(["run", str(protocol), "--out", str(cut), "--resume"]) == 0
+    assert seen == ["running"] * 3  # 3, 4 and 5 tau: running, not the failure it resumes
     assert "the equilibration resumes from 2 tau (400 steps)" in capsys.readouterr().out
     assert not (cut / "equilibration_checkpoint.npz").exists()
     prepared = [json.loads((d / "equilibration.json").read_text()) for d in (whole, cut)]
