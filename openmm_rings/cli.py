@@ -83,6 +83,7 @@ def _validate(args):
     )
     for line in _schedule_lines(run):
         print(line)
+    print(_preparation_line(run.protocol["initial"]))
     if args.source is not None:
         plan = plan_fork(args.protocol, args.source, at_step=args.at_step)
         shared, counted = max(plan.labels), len(plan.rows["step"]) - 1
@@ -94,6 +95,20 @@ def _validate(args):
             f"{_to_go(run.total_steps, plan.point.step, plan.point.cursor)}."
         )
     return 0
+
+
+def _preparation_line(initial):
+    """What the preparation of a protocol's ``initial`` section does, in one line."""
+    from openmm_rings.dynamics import SEGMENT_STEPS
+
+    dt, time = initial["timestep"], initial["equilibration_time"]
+    if initial["center_travel"] == 0:
+        return (f"  initial: Langevin dynamics at T = {initial['temperature']:g} for {time:g} "
+                f"tau ({round(time / dt)} steps of {dt:g}), then the quench")
+    return (f"  initial: Langevin dynamics at T = {initial['temperature']:g}, {time:g} tau at a "
+            f"time, until the ring centres have moved {initial['center_travel']:g} ring "
+            f"diameter(s) (rms; at most {initial['max_equilibration_time']:g} tau, dt {dt:g}; "
+            f"stored every {SEGMENT_STEPS:g} steps, resumable), then the quench")
 
 
 def _adopted(differs):

@@ -63,7 +63,22 @@ def test_validate_lists_each_leg_with_direction_and_steps(tiny_protocol, capsys)
         "  schedule[1] (repeat 2): decompress 0.6 -> 0.5 in 10 steps, "
         "compress 0.5 -> 0.6 in 10 steps; 40 steps in all"
     )  # 13 + 40 = 53
-    assert len(lines) == 3
+    assert lines[3] == (
+        "  initial: Langevin dynamics at T = 1 for 1 tau (200 steps of 0.005), then the quench"
+    )
+    assert len(lines) == 4
+
+
+def test_validate_says_how_long_a_preparation_to_a_travel_may_take(tiny_protocol, tmp_path,
+                                                                    capsys):
+    travel = tmp_path / "travel.yaml"
+    travel.write_text(tiny_protocol.read_text().replace(
+        "initial: {equilibration_time: 1.0,",
+        "initial: {equilibration_time: 1.0, center_travel: 1.0, timestep: 0.01,"))
+    assert main(["validate", str(travel)]) == 0
+    assert ("  initial: Langevin dynamics at T = 1, 1 tau at a time, until the ring centres "
+            "have moved 1 ring diameter(s) (rms; at most 100000 tau, dt 0.01; stored every "
+            "100000 steps, resumable), then the quench") in capsys.readouterr().out
 
 
 def test_validate_states_the_limit_cycle_tolerance_scaled_to_the_ring_count(
