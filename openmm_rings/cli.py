@@ -12,7 +12,7 @@ import signal
 import sys
 from pathlib import Path
 
-from openmm_rings.errors import ParameterError
+from openmm_rings.errors import ParameterError, interruption
 
 
 def _demo(args):
@@ -99,16 +99,19 @@ def _validate(args):
 
 def _preparation_line(initial):
     """What the preparation of a protocol's ``initial`` section does, in one line."""
-    from openmm_rings.dynamics import SEGMENT_STEPS
+    from openmm_rings.dynamics import segment_steps
 
-    dt, time = initial["timestep"], initial["equilibration_time"]
-    if initial["center_travel"] == 0:
+    dt, time, travel = initial["timestep"], initial["equilibration_time"], initial["center_travel"]
+    segment, steps = segment_steps(time, dt, travel), round(time / dt)
+    stored = (f"; stored every {segment} steps, resumable" if travel > 0 or steps > segment
+              else "")
+    if travel == 0:
         return (f"  initial: Langevin dynamics at T = {initial['temperature']:g} for {time:g} "
-                f"tau ({round(time / dt)} steps of {dt:g}), then the quench")
+                f"tau ({steps} steps of {dt:g}{stored}), then the quench")
     return (f"  initial: Langevin dynamics at T = {initial['temperature']:g}, {time:g} tau at a "
-            f"time, until the ring centres have moved {initial['center_travel']:g} ring "
-            f"diameter(s) (rms; at most {initial['max_equilibration_time']:g} tau, dt {dt:g}; "
-            f"stored every {SEGMENT_STEPS:g} steps, resumable), then the quench")
+            f"time, until the ring centres have moved {travel:g} ring diameter(s) (rms; at "
+            f"most {initial['max_equilibration_time']:g} tau, dt {dt:g}{stored}), then the "
+            "quench")
 
 
 def _adopted(differs):
@@ -286,8 +289,11 @@ def _equilibration_text(directory):
     path = Path(directory) / EQUILIBRATION_CHECKPOINT_FILE
     if not path.is_file():
         return ""
-    steps = load_checkpoint(path)[1]["steps"]
-    timestep = read_protocol(directory)["initial"]["timestep"]
+    try:
+        steps = load_checkpoint(path)[1]["steps"]
+        timestep = read_protocol(directory)["initial"]["timestep"]
+    except (OSError, ValueError, KeyError, TypeError):  # unreadable: a resume says why
+        return f"{path.name}, unreadable"
     return f"{steps * timestep:g} tau ({steps} steps)"
 
 
@@ -525,15 +531,25 @@ def main(argv=None):
     except ParameterError as err:
         print(f"openmm-rings: error: {err}", file=sys.stderr)
         return 2
+    except Exception as err:  # a KeyboardInterrupt an extension wrapped (SWIG: SystemError)
+        stop = interruption(err)
+        if stop is None:
+            raise
+        return _interrupted(args, stop)
     except KeyboardInterrupt as err:
-        reason = f" by {err}" if str(err) else ""
-        if args.command == "run":
-            reason += (
-                f"; continue from the last checkpoint with: openmm-rings run "
-                f"{args.protocol} --out {args.out} --resume"
-            )
-        print(f"openmm-rings: interrupted{reason}", file=sys.stderr)
-        return 130
+        return _interrupted(args, err)
+
+
+def _interrupted(args, err):
+    """Say where an interrupted command leaves off; the exit code 130."""
+    reason = f" by {err}" if str(err) else ""
+    if args.command == "run":
+        reason += (
+            f"; continue from the last checkpoint with: openmm-rings run "
+            f"{args.protocol} --out {args.out} --resume"
+        )
+    print(f"openmm-rings: interrupted{reason}", file=sys.stderr)
+    return 130
 
 
 if __name__ == "__main__":

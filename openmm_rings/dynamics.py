@@ -74,7 +74,10 @@ class Equilibration:
     reached : bool
         Whether the criterion was met (True for a fixed duration).
     platform : str
+        The platform of the process that finished it (a resumed run may have begun on
+        another).
     wall_s : float
+        Wall time (s), summed over the processes whose segments it kept.
     """
 
     positions: np.ndarray
@@ -95,7 +98,8 @@ class Equilibration:
 
 
 SEGMENT_STEPS = 100_000
-"""Time steps per segment of a long equilibration (whole intervals, at least one).
+"""Time steps per segment of a long equilibration: the whole number of intervals nearest
+it, at least one (:func:`segment_steps`).
 
 Each segment runs in a Context of its own, its noise seeded from (seed, segment), and a
 checkpoint can be taken at its end: a run resumed from one repeats the uninterrupted run
@@ -117,15 +121,22 @@ class DynamicsCheckpoint:
     origin : ndarray, shape (N, 3)
         The starting coordinates the travel is measured from (not wrapped).
     steps : int
-        Time steps taken.
+        Time steps taken (a multiple of ``segment_steps``).
+    segment_steps : int
+        The segment length the run was cut into (a resume keeps it, so that each
+        segment's seed is what it was).
+    ring_diameter : float
+        The ring diameter the travel is measured in (of the starting state).
     wall_s : float
-        Wall time spent so far (s), over every process that ran it.
+        Wall time up to this checkpoint (s), summed over the processes that produced it.
     """
 
     positions: np.ndarray
     velocities: np.ndarray
     origin: np.ndarray
     steps: int
+    segment_steps: int
+    ring_diameter: float
     wall_s: float
 
     def arrays(self):
@@ -156,7 +167,7 @@ def equilibrate(
     ----------
     assembly : openmm_rings.Assembly
     positions : ndarray, shape (N, 3)
-        Starting coordinates, z = 0 (also with ``resume``: they set the ring diameter).
+        Starting coordinates, z = 0 (with ``resume``, the run's original start).
     box_length : float
     duration : float
         Simulated time (tau); ``round(duration / timestep)`` steps. With
@@ -167,7 +178,8 @@ def equilibrate(
         diffuses with D = k_B T / (n gamma) while free).
     seed : int
         Seeds the initial velocities and the integrator's noise (segment 0 with
-        ``seed`` itself, segment k > 0 with a seed drawn from (seed, k)).
+        ``seed`` mod 2^31, segment k > 0, and segment 0 when that is 0, with a seed
+        drawn from (seed, k); :func:`_segment_seed`).
     platform_name : str, optional
         OpenMM platform. Default: the fastest for dynamics (:func:`dynamics_platform`:
         CUDA, else CPU): dynamics needs no double precision, the quench that follows
@@ -184,7 +196,7 @@ def equilibrate(
         Go on from the end of a segment of this same equilibration (same arguments).
     checkpoint : callable, optional
         Called with a :class:`DynamicsCheckpoint` at the end of each segment
-        (:data:`SEGMENT_STEPS`) that the run goes on past (a fixed ``duration`` longer
+        (:func:`segment_steps`) that the run goes on past (a fixed ``duration`` longer
         than a segment is run a segment at a time too).
 
     Returns
@@ -201,19 +213,24 @@ def equilibrate(
                              platform_name, time.perf_counter() - start)
     system = assembly.to_openmm(box_length)
     fixed = center_travel == 0  # a fixed duration, itself cut into segments if long
-    interval = min(chunk, SEGMENT_STEPS) if fixed else chunk
-    segment_steps = interval * max(1, round(SEGMENT_STEPS / interval))
+    segment = segment_steps(duration, timestep, center_travel) if resume is None \
+        else resume.segment_steps
+    interval = min(chunk, segment) if fixed else chunk
     limit = int(round(max_duration / timestep))
     if resume is None:
         current, velocities, steps, spent = positions, _initial_velocities(
             assembly, temperature, seed), 0, 0.0
+        origin = None
     else:
+        if resume.steps % resume.segment_steps or (fixed and resume.steps >= chunk):
+            raise ValueError(f"a checkpoint at step {resume.steps} is not a segment end of "
+                             "this equilibration")
         current, velocities, steps, spent = (resume.positions, resume.velocities,
                                              resume.steps, resume.wall_s)
-    origin = None if resume is None else resume.origin
+        origin, diameter = resume.origin, resume.ring_diameter
     while True:
         integrator = langevin_2d_integrator(temperature, friction, timestep)
-        integrator.setRandomNumberSeed(_segment_seed(seed, steps // segment_steps))
+        integrator.setRandomNumberSeed(_segment_seed(seed, steps // segment))
         context = platform.create_context(system, integrator, platform_name)
         platform.set_configuration(context, current, box_length)
         if origin is None:
@@ -231,7 +248,7 @@ def equilibrate(
                 progress(steps * timestep, rms / diameter)
             done = steps >= chunk if fixed else (rms >= center_travel * diameter
                                                  or steps + chunk > limit)
-            if done or steps % segment_steps == 0:
+            if done or steps % segment == 0:
                 break
         if done:
             break
@@ -240,15 +257,37 @@ def equilibrate(
             openmm.unit.nanometer))
         velocities = np.asarray(state.getVelocities(asNumpy=True).value_in_unit(
             openmm.unit.nanometer / openmm.unit.picosecond))
+        if not (np.isfinite(current).all() and np.isfinite(velocities).all()):
+            platform.read_evaluation(context)  # raises, naming what broke
         if checkpoint is not None:
-            checkpoint(DynamicsCheckpoint(current, velocities, origin, steps,
-                                          spent + time.perf_counter() - start))
+            checkpoint(DynamicsCheckpoint(current, velocities, origin, steps, segment,
+                                          diameter, spent + time.perf_counter() - start))
     platform.read_evaluation(context)  # raises on a broken bond or a non-finite state
     final = wrap(_continuous(context), box_length)
     final[:, 2] = 0.0
     return Equilibration(final, steps * timestep, steps, rms, diameter, float(center_travel),
                          bool(rms >= center_travel * diameter), platform_name,
                          spent + time.perf_counter() - start)
+
+
+def segment_steps(duration, timestep, center_travel):
+    """The time steps of one segment of an equilibration (:data:`SEGMENT_STEPS`).
+
+    Parameters
+    ----------
+    duration, timestep, center_travel : float
+        As :func:`equilibrate`'s (tau, tau, ring diameters).
+
+    Returns
+    -------
+    int
+        A whole number of the run's intervals (``duration`` with ``center_travel``, else
+        at most ``SEGMENT_STEPS`` steps of the fixed duration), the one nearest
+        ``SEGMENT_STEPS``, at least one.
+    """
+    chunk = int(round(duration / timestep))
+    interval = min(chunk, SEGMENT_STEPS) if center_travel == 0 else chunk
+    return interval * max(1, round(SEGMENT_STEPS / interval))
 
 
 def _initial_velocities(assembly, temperature, seed):

@@ -50,3 +50,33 @@ class BondBrokenError(RuntimeError):
             "The configuration is unphysical (overlapping or overstretched rings); "
             "use a smaller compression step or a lower starting density."
         )
+
+
+def interruption(err):
+    """The KeyboardInterrupt that ``err`` is, or was raised from (None if neither).
+
+    A C extension such as OpenMM's SWIG wrapper turns a KeyboardInterrupt raised inside
+    it (by a signal handler) into a SystemError whose cause is the interrupt; that is
+    still the stop the user asked for.
+
+    Parameters
+    ----------
+    err : BaseException
+
+    Returns
+    -------
+    KeyboardInterrupt or None
+        ``err`` itself, or the first KeyboardInterrupt reached by following each
+        exception's ``__cause__``, else its ``__context__`` unless that was suppressed
+        (``raise ... from None``).
+    """
+    seen = set()
+    while err is not None and id(err) not in seen:
+        if isinstance(err, KeyboardInterrupt):
+            return err
+        seen.add(id(err))
+        if err.__cause__ is not None:
+            err = err.__cause__
+        else:
+            err = None if err.__suppress_context__ else err.__context__
+    return None

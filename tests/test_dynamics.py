@@ -1,5 +1,7 @@
 """2-D Langevin dynamics: z stays exactly 0 and the kinetic temperature is T."""
 
+import dataclasses
+
 import numpy as np
 import openmm
 import pytest
@@ -85,16 +87,18 @@ def test_runs_until_the_ring_centres_have_travelled():
                                    "center_travel", "reached", "platform", "wall_s"}
 
 
-@pytest.mark.parametrize("travel, duration, stored_at", [
-    (100.0, 1.0, [400, 800]),  # intervals of 200 steps, 2 per segment, until max_duration
-    (0.0, 3.0, [200, 400]),  # a fixed 600 steps, cut into segments of 200
+@pytest.mark.parametrize("travel, duration, segment, stored_at, total", [
+    (100.0, 1.0, 400, [400, 800], 1000),  # intervals of 200 steps, 2 a segment, to the cap
+    (100.0, 0.75, 400, [450], 900),  # intervals of 150: segments of 3 (450 steps)
+    (0.0, 3.0, 200, [200, 400], 600),  # a fixed 600 steps, cut into segments of 200
+    (0.0, 2.5, 200, [200, 400], 500),  # a fixed 500 steps: the last interval is 100
 ])
 def test_an_equilibration_resumed_from_a_segment_repeats_the_uninterrupted_one(
-    monkeypatch, travel, duration, stored_at
+    monkeypatch, travel, duration, segment, stored_at, total
 ):
     """Each segment runs in a Context of its own seeded from (seed, segment), so going
     on from a stored segment end gives the uninterrupted run's state bit for bit."""
-    monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 400 if travel else 200)
+    monkeypatch.setattr(dynamics, "SEGMENT_STEPS", segment)
     assembly = Assembly.generate("M0", n_rings=4, mean_monomers=12, packing_fraction=0.2,
                                  seed=2)
     kwargs = dict(friction=0.2, seed=3, platform_name="Reference", center_travel=travel,
@@ -103,16 +107,28 @@ def test_an_equilibration_resumed_from_a_segment_repeats_the_uninterrupted_one(
     whole = equilibrate(assembly, assembly.positions, assembly.box_length, duration,
                         checkpoint=stored.append, **kwargs)
     assert [s.steps for s in stored] == stored_at
-    assert whole.steps == (1000 if travel else 600) and whole.reached == (travel == 0)
+    assert whole.steps == total and whole.reached == (travel == 0)
+    assert stored[0].segment_steps == dynamics.segment_steps(duration, 0.005, travel)
     again = []
     resumed = equilibrate(assembly, assembly.positions, assembly.box_length, duration,
                           resume=stored[0], checkpoint=again.append, **kwargs)
     assert [s.steps for s in again] == stored_at[1:]
-    assert np.array_equal(again[0].positions, stored[1].positions)
-    assert np.array_equal(again[0].velocities, stored[1].velocities)
+    for later, first in zip(again, stored[1:], strict=True):
+        assert np.array_equal(later.positions, first.positions)
+        assert np.array_equal(later.velocities, first.velocities)
     assert np.array_equal(resumed.positions, whole.positions)
     assert (resumed.steps, resumed.center_rms) == (whole.steps, whole.center_rms)
     assert resumed.wall_s > stored[0].wall_s  # the wall time adds up over the processes
+    # A later change of SEGMENT_STEPS does not move a resumed run's segments (or seeds).
+    monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 10**9)
+    late = equilibrate(assembly, assembly.positions, assembly.box_length, duration,
+                       resume=stored[0], **kwargs)
+    assert np.array_equal(late.positions, whole.positions)
+    # A state that is no segment end of this run is refused.
+    odd = dataclasses.replace(stored[0], steps=stored[0].steps + 1)
+    with pytest.raises(ValueError, match="not a segment end"):
+        equilibrate(assembly, assembly.positions, assembly.box_length, duration,
+                    resume=odd, **kwargs)
     # Segment 0 keeps the run's own seed (a short run is what it was before segments);
     # the others get seeds of their own, never 0 (OpenMM's 'choose at random').
     seeds = [dynamics._segment_seed(3, k) for k in range(50)]

@@ -80,7 +80,8 @@ class RunFiles:
             self.directory / EQUILIBRATION_CHECKPOINT_FILE,
             state.arrays(),
             {"protocol_sha256": self.protocol_hash(), "steps": state.steps,
-             "wall_s": state.wall_s},
+             "segment_steps": state.segment_steps, "ring_diameter": state.ring_diameter,
+             "wall_s": state.wall_s, "platform": self.platform},
         )
 
     def _equilibration_state(self):
@@ -90,9 +91,12 @@ class RunFiles:
             return None
         arrays, meta = io.load_checkpoint(path)
         if meta["protocol_sha256"] not in self.protocol_hashes():
-            raise ParameterError("--resume", f"{path} belongs to another protocol")
+            raise ParameterError("--resume", (
+                f"{path} belongs to another protocol; remove it to prepare the run's "
+                "initial state afresh"))
         return DynamicsCheckpoint(arrays["positions"], arrays["velocities"], arrays["origin"],
-                                  int(meta["steps"]), float(meta["wall_s"]))
+                                  int(meta["steps"]), int(meta["segment_steps"]),
+                                  float(meta["ring_diameter"]), float(meta["wall_s"]))
 
     @staticmethod
     def _equilibration_progress(duration, travel):

@@ -24,7 +24,7 @@ import numpy as np
 from openmm_rings import io
 from openmm_rings.analysis.curves import COMPRESSION, JAMMING_PRESSURE
 from openmm_rings.dynamics import equilibrate
-from openmm_rings.errors import ParameterError
+from openmm_rings.errors import ParameterError, interruption
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
     EQUILIBRATION_CHECKPOINT_FILE,
@@ -47,30 +47,6 @@ from openmm_rings.protocol.progress import Progress
 from openmm_rings.protocol.run_files import STATUS_LOCK, RunFiles
 from openmm_rings.protocol.schedule import Cursor, DensityGrid, Schedule
 from openmm_rings.protocol.step import quasistatic_step
-
-
-def _interruption(err):
-    """The KeyboardInterrupt that ``err`` is, or was raised from (None if neither).
-
-    Parameters
-    ----------
-    err : BaseException
-        What ended a run.
-
-    Returns
-    -------
-    KeyboardInterrupt or None
-        ``err`` itself, or the first KeyboardInterrupt in its ``__cause__`` /
-        ``__context__`` chain (a C extension such as OpenMM's SWIG wrapper turns an
-        interrupt raised inside it into a SystemError whose cause is the interrupt).
-    """
-    seen = set()
-    while err is not None and id(err) not in seen:
-        if isinstance(err, KeyboardInterrupt):
-            return err
-        seen.add(id(err))
-        err = err.__cause__ or err.__context__
-    return None
 
 
 class Run(RunFiles):
@@ -218,11 +194,13 @@ class Run(RunFiles):
             if (self.directory / CHECKPOINT_FILE).exists():
                 state = self._state = self._restore()
                 self._write_status(state["cursor"], state["unconverged"], "running")
+                # left behind by a stop between the step-0 checkpoint and its removal
+                (self.directory / EQUILIBRATION_CHECKPOINT_FILE).unlink(missing_ok=True)
             else:
                 state = self._state = self._begin(minimizer)
             self._walk(state, minimizer, progress)
         except BaseException as err:
-            interrupt = _interruption(err)
+            interrupt = interruption(err)
             if interrupt is None:
                 error = f"{type(err).__name__}: {err}" if str(err) else type(err).__name__
             else:
@@ -309,8 +287,13 @@ class Run(RunFiles):
                 minimizer.restart()
 
     def _begin(self, minimizer):
-        # The tables are created only once the initial state exists, so that a run
-        # stopped during equilibration starts afresh on --resume.
+        # The tables are created only once the initial state exists; a run stopped
+        # during equilibration resumes from equilibration_checkpoint.npz, re-stamped with
+        # the protocol's hash before protocol.yaml is rewritten (a resume that adds fields
+        # at their defaults), so that a second stop and resume still accept it.
+        resume = self._equilibration_state()
+        if resume is not None and self.upgraded_from is not None:
+            self._save_equilibration_state(resume)
         self._write_description()
         self._write_status(self.schedule.start(), 0, "running")  # also over a failed try's
         initial = self.protocol["initial"]
@@ -328,7 +311,7 @@ class Run(RunFiles):
             center_travel=initial["center_travel"],
             max_duration=initial["max_equilibration_time"],
             progress=self._equilibration_progress if initial["center_travel"] > 0 else None,
-            resume=self._equilibration_state(),
+            resume=resume,
             checkpoint=self._save_equilibration_state,
         )
         self._write_equilibration(prepared)

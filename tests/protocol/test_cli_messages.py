@@ -126,3 +126,12 @@ def test_validate_checks_a_sweep_as_a_sweep(tiny_protocol, tmp_path, capsys):
 def test_validate_names_the_bad_field_of_a_sweep(tiny_protocol, tmp_path, capsys, axes, field):
     assert main(["validate", str(_sweep(tmp_path, tiny_protocol, axes))]) == 2
     assert field in capsys.readouterr().err
+
+
+def test_validate_says_a_long_fixed_preparation_is_stored_too(tiny_protocol, tmp_path, capsys):
+    long = tmp_path / "long.yaml"
+    long.write_text(tiny_protocol.read_text().replace("equilibration_time: 1.0,",
+                                                      "equilibration_time: 600.0,"))
+    assert main(["validate", str(long)]) == 0
+    assert ("  initial: Langevin dynamics at T = 1 for 600 tau (120000 steps of 0.005; stored "
+            "every 100000 steps, resumable), then the quench") in capsys.readouterr().out

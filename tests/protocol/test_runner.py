@@ -118,6 +118,75 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     assert np.array_equal(frames[0]["positions"], frames[1]["positions"])
 
 
+def _stopped_equilibrating(protocol, out, at_tau, monkeypatch):
+    """Run ``protocol`` into ``out`` and stop it (SIGTERM) when the dynamics reach
+    ``at_tau``."""
+    from openmm_rings.protocol.run_files import RunFiles
+
+    def stop(duration, travel):
+        if duration == pytest.approx(at_tau):
+            raise KeyboardInterrupt("SIGTERM")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(RunFiles, "_equilibration_progress", staticmethod(stop))
+        argv = ["run", str(protocol), "--out", str(out)]
+        assert main(argv + (["--resume"] if (out / "protocol.yaml").exists() else [])) == 130
+
+
+def test_an_upgraded_resume_of_an_equilibration_can_stop_and_resume_again(
+    tiny_protocol, tmp_path, monkeypatch
+):
+    """A resume that adds a field at its default rewrites protocol.yaml; the stored
+    equilibration state is re-stamped first, so a second stop and resume go on from it,
+    to the uninterrupted run's state. A state of another protocol is refused, naming it."""
+    from openmm_rings import dynamics, io
+    from openmm_rings.protocol.prepare import protocol_hash
+
+    monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 400)
+    text = tiny_protocol.read_text().replace(
+        "initial: {equilibration_time: 1.0,",
+        "initial: {equilibration_time: 1.0, center_travel: 100.0, max_equilibration_time:"
+        " 7.0,")
+    protocol = _bad(tmp_path, text.replace("  - repeat: 2\n    legs: [{to: 0.5}, {to: 0.6}]\n",
+                                           ""))
+    whole, out = tmp_path / "whole", tmp_path / "out"
+    assert main(["run", str(protocol), "--out", str(whole)]) == 0
+    _stopped_equilibrating(protocol, out, 3.0, monkeypatch)  # stored at 2 tau
+    stored = yaml.safe_load((out / "protocol.yaml").read_text())
+    stored["step"]["minimizer"].pop("max_solves")  # as a version without the field wrote it
+    (out / "protocol.yaml").write_text(yaml.safe_dump(stored, sort_keys=False))
+    state = out / "equilibration_checkpoint.npz"
+    arrays, meta = io.load_checkpoint(state)
+    io.save_checkpoint(state, arrays, dict(meta, protocol_sha256=protocol_hash(stored)))
+    _stopped_equilibrating(protocol, out, 3.0, monkeypatch)  # the upgrade, stopped again
+    assert io.load_checkpoint(state)[1]["protocol_sha256"] != protocol_hash(stored)
+    assert main(["run", str(protocol), "--out", str(out), "--resume"]) == 0
+    frames = [read_frames(d / "trajectory.nc") for d in (whole, out)]
+    assert np.array_equal(frames[0]["positions"], frames[1]["positions"])
+    assert not state.exists()
+
+    other = tmp_path / "other"
+    _stopped_equilibrating(protocol, other, 3.0, monkeypatch)
+    arrays, meta = io.load_checkpoint(other / "equilibration_checkpoint.npz")
+    io.save_checkpoint(other / "equilibration_checkpoint.npz", arrays,
+                       dict(meta, protocol_sha256="0" * 64))
+    assert main(["run", str(protocol), "--out", str(other), "--resume"]) == 2
+
+
+def test_an_equilibration_state_left_behind_after_step_0_is_removed(finished_run,
+                                                                   tiny_protocol):
+    """Stopped between the step-0 checkpoint and the removal of the equilibration state:
+    the next resume (which restores the checkpoint) removes it."""
+    from openmm_rings import io
+
+    leftover = finished_run / "equilibration_checkpoint.npz"
+    io.save_checkpoint(leftover, {"positions": np.zeros((1, 3))}, {"steps": 0})
+    status = json.loads((finished_run / "status.json").read_text())
+    (finished_run / "status.json").write_text(json.dumps(dict(status, status="failed")))
+    assert main(["run", str(tiny_protocol), "--out", str(finished_run), "--resume"]) == 0
+    assert not leftover.exists()
+
+
 def test_trajectory_opens_with_mdtraj_and_matches_observables(finished_run):
     traj = mdtraj.load(str(finished_run / "trajectory.nc"), top=str(finished_run / "topology.psf"))
     frames = read_frames(finished_run / "trajectory.nc")

@@ -10,6 +10,7 @@ import time
 import pytest
 
 from openmm_rings.cli import main
+from openmm_rings.errors import interruption
 from openmm_rings.io import read_observables
 
 
@@ -121,18 +122,43 @@ def test_a_sigterm_that_openmm_wraps_in_a_system_error_is_still_a_sigterm(
     assert _status(out)["status"] == "done"
 
 
-def test_an_error_with_no_interrupt_in_its_chain_keeps_its_own_name():
-    from openmm_rings.protocol.runner import _interruption
-
+def _raised(make):
     try:
+        make()
+    except BaseException as err:  # noqa: BLE001 - the test inspects what was raised
+        return err
+    raise AssertionError("nothing raised")
+
+
+def _chain(outer, inner, link):
+    """``outer`` raised while handling ``inner``: from it, from None, or implicitly."""
+    def make():
         try:
-            raise ValueError("inner")
-        except ValueError as inner:
-            raise SystemError("outer") from inner
-    except SystemError as err:
-        assert _interruption(err) is None
+            raise inner
+        except BaseException as caught:
+            if link == "from":
+                raise outer from caught
+            if link == "none":
+                raise outer from None
+            raise outer  # noqa: B904 - the implicit __context__ is the case tested
+    return _raised(make)
+
+
+def test_the_interrupt_in_an_errors_chain_is_found_unless_suppressed():
     stop = KeyboardInterrupt("SIGINT")
-    assert _interruption(stop) is stop
+    assert interruption(stop) is stop
+    assert interruption(_chain(SystemError("x"), KeyboardInterrupt("SIGTERM"), "from")).args \
+        == ("SIGTERM",)
+    # an error raised while a stop unwinds (a cleanup that failed) is still that stop
+    assert interruption(_chain(OSError("x"), KeyboardInterrupt("SIGTERM"), "implicit")).args \
+        == ("SIGTERM",)
+    # two levels down: SystemError from RuntimeError from the interrupt
+    deep = _chain(SystemError("outer"), _chain(RuntimeError("mid"), KeyboardInterrupt("SIGINT"),
+                                               "from"), "from")
+    assert interruption(deep).args == ("SIGINT",)
+    # 'from None' says the interrupt did not cause it; an unrelated chain has none
+    assert interruption(_chain(ValueError("x"), KeyboardInterrupt("SIGINT"), "none")) is None
+    assert interruption(_chain(SystemError("x"), ValueError("inner"), "from")) is None
 
 
 def test_a_failure_before_the_run_begins_writes_no_status(tiny_protocol, tmp_path, monkeypatch):
@@ -179,3 +205,17 @@ def test_sigterm_inside_a_long_openmm_call_is_recorded_before_a_sigkill(tiny_pro
     assert process.returncode == -signal.SIGKILL  # it was still inside the call
     status = _status(out)
     assert status["status"] == "failed" and status["error"] == "interrupted by SIGTERM"
+
+
+def test_a_wrapped_interrupt_outside_a_run_still_exits_130(tiny_protocol, tmp_path,
+                                                           monkeypatch, capsys):
+    """Before a run executes (opening it, building its system), a SIGTERM that an
+    extension returned as a SystemError still ends the command as an interruption."""
+    from openmm_rings.protocol import Run
+
+    def opening(*args, **kwargs):
+        raise _chain(SystemError("wrapped"), KeyboardInterrupt("SIGTERM"), "from")
+
+    monkeypatch.setattr(Run, "open", classmethod(lambda cls, *a, **k: opening()))
+    assert main(["run", str(tiny_protocol), "--out", str(tmp_path / "run")]) == 130
+    assert "openmm-rings: interrupted by SIGTERM" in capsys.readouterr().err
