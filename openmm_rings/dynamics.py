@@ -206,7 +206,7 @@ def equilibrate(
     start = time.perf_counter()
     platform_name = platform_name or dynamics_platform()
     chunk = int(round(duration / timestep))
-    diameter = _ring_diameter(assembly, positions, box_length)
+    diameter = ring_diameter(assembly, positions, box_length)
     if chunk == 0:
         final = wrap(np.asarray(positions, dtype=float), box_length)
         return Equilibration(final, 0.0, 0, 0.0, diameter, float(center_travel), True,
@@ -332,7 +332,14 @@ def _center_rms(assembly, displacement):
     return float(np.sqrt(np.mean(np.sum(centers**2, axis=1))))
 
 
-def _ring_diameter(assembly, positions, box_length):
-    """2 sqrt(<R_g^2>) over the rings of ``positions``."""
+def ring_diameter(assembly, positions, box_length):
+    """2 sqrt(<R_g^2>) over the rings of ``positions`` (reduced length).
+
+    Parameters
+    ----------
+    assembly : openmm_rings.Assembly
+    positions : ndarray, shape (N, 3)
+    box_length : float
+    """
     rg = radius_of_gyration(positions, assembly.topology.ring_index, box_length)
     return float(2.0 * np.sqrt(np.mean(rg**2)))

@@ -158,7 +158,7 @@ def test_centre_displacement_and_diameter_against_constructed_values():
     ring = np.column_stack([radius * np.cos(angle) + 5, radius * np.sin(angle) + 0.5,
                             np.zeros(n)])
     one = Assembly.from_arrays([n], [10.0], 20.0, ring)
-    assert dynamics._ring_diameter(one, ring % 20.0, 20.0) == pytest.approx(2 * radius)
+    assert dynamics.ring_diameter(one, ring % 20.0, 20.0) == pytest.approx(2 * radius)
 
 
 def test_dynamics_platform_prefers_cuda_then_cpu():

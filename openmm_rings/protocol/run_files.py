@@ -15,7 +15,7 @@ import time
 import yaml
 
 from openmm_rings import io
-from openmm_rings.dynamics import DynamicsCheckpoint
+from openmm_rings.dynamics import DynamicsCheckpoint, ring_diameter, segment_steps
 from openmm_rings.errors import ParameterError
 from openmm_rings.io.layout import (
     CHECKPOINT_FILE,
@@ -94,6 +94,12 @@ class RunFiles:
             raise ParameterError("--resume", (
                 f"{path} belongs to another protocol; remove it to prepare the run's "
                 "initial state afresh"))
+        if "segment_steps" not in meta:  # stored by the version of 2026-12-18 before them
+            initial = self.protocol["initial"]
+            meta["segment_steps"] = segment_steps(
+                initial["equilibration_time"], initial["timestep"], initial["center_travel"])
+            meta["ring_diameter"] = ring_diameter(self.assembly, self.assembly.positions,
+                                                  self.assembly.box_length)
         return DynamicsCheckpoint(arrays["positions"], arrays["velocities"], arrays["origin"],
                                   int(meta["steps"]), int(meta["segment_steps"]),
                                   float(meta["ring_diameter"]), float(meta["wall_s"]))

@@ -72,7 +72,7 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     """A long preparation (hours at 100 rings on a CPU) stores its Langevin state at
     each segment's end; --resume goes on from there, and the run it makes is the
     uninterrupted one's, bit for bit; the stored state goes once step 0 is checkpointed."""
-    from openmm_rings import dynamics
+    from openmm_rings import dynamics, io
     from openmm_rings.protocol.run_files import RunFiles
 
     monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 400)  # two intervals of 200 steps
@@ -97,6 +97,11 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     assert (cut / "equilibration_checkpoint.npz").exists()
     assert not (cut / "checkpoint.npz").exists()
     capsys.readouterr()
+    # as the first version of this file stored it: no segment length or ring diameter
+    arrays, meta = io.load_checkpoint(cut / "equilibration_checkpoint.npz")
+    io.save_checkpoint(cut / "equilibration_checkpoint.npz", arrays,
+                       {k: v for k, v in meta.items() if k not in ("segment_steps",
+                                                                   "ring_diameter")})
     assert main(["status", str(cut)]) == 0
     assert ("failed before step 0 (interrupted by SIGTERM), equilibration checkpoint at 2 tau "
             "(400 steps)") in capsys.readouterr().out
