@@ -218,7 +218,7 @@ def equilibrate(
     interval = min(chunk, segment) if fixed else chunk
     limit = int(round(max_duration / timestep))
     if resume is None:
-        current, velocities, steps, spent = positions, _initial_velocities(
+        current, velocities, steps, spent = positions, initial_velocities(
             assembly, temperature, seed), 0, 0.0
         origin = None
     else:
@@ -290,8 +290,22 @@ def segment_steps(duration, timestep, center_travel):
     return interval * max(1, round(SEGMENT_STEPS / interval))
 
 
-def _initial_velocities(assembly, temperature, seed):
-    """Maxwell-Boltzmann velocities in x and y at ``temperature``, no net momentum, (N, 3)."""
+def initial_velocities(assembly, temperature, seed):
+    """Maxwell-Boltzmann velocities in x and y, no net momentum.
+
+    Parameters
+    ----------
+    assembly : openmm_rings.Assembly
+    temperature : float
+        k_B T (epsilon).
+    seed : int
+        Seeds ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        sigma / tau; z = 0.
+    """
     rng = np.random.default_rng(seed)
     velocities = np.zeros((assembly.n_monomers, 3))
     velocities[:, :2] = rng.normal(
