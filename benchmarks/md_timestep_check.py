@@ -4,11 +4,13 @@ From one protocol's placed start, with the same seed and friction, run the prepa
 integrator (:func:`openmm_rings.dynamics.langevin_2d_integrator`) for a warm-up and then
 sample the mean WCA, FENE and bending energies per monomer and the kinetic energy per
 monomer (k_B T in 2-D) at each time step. The docs/reproduction.md "Preparation" numbers
-(dt 0.01 against 0.005 on the 25-ring M0 start) come from::
+(dt 0.01 against 0.005 on the 25-ring M0 start, two pairs of runs) come from::
 
     python benchmarks/md_timestep_check.py protocols/reduced/fig2_cycles_M0.yaml
+    python benchmarks/md_timestep_check.py protocols/reduced/fig2_cycles_M0.yaml \
+        --velocity-seed 5
 
-About 3 minutes on one core of the 2-core test machine.
+About 3 minutes each on one core of the 2-core test machine.
 """
 
 import argparse
@@ -20,8 +22,9 @@ from openmm_rings.dynamics import initial_velocities, langevin_2d_integrator
 from openmm_rings.protocol.prepare import build_assembly, load_protocol
 
 
-def sample(assembly, timestep, friction, warmup, duration, every, seed):
-    """Mean energies per monomer over ``duration`` after ``warmup`` (tau).
+def sample(assembly, timestep, friction, warmup, duration, every, seed, velocity_seed):
+    """Mean energies per monomer over ``duration`` after ``warmup`` (tau); ``seed`` seeds
+    the integrator's noise, ``velocity_seed`` the initial velocities.
 
     Returns
     -------
@@ -41,7 +44,7 @@ def sample(assembly, timestep, friction, warmup, duration, every, seed):
     mask = np.zeros((n, 3))
     mask[:, :2] = 1.0
     integrator.setPerDofVariableByName("mask", mask)
-    context.setVelocities(initial_velocities(assembly, 1.0, seed))
+    context.setVelocities(initial_velocities(assembly, 1.0, velocity_seed))
     integrator.step(int(round(warmup / timestep)))
     energies, kinetic = [], []
     for _ in range(int(round(duration / every))):
@@ -65,12 +68,14 @@ def main(argv=None):
     parser.add_argument("--warmup", type=float, default=20.0, help="tau")
     parser.add_argument("--duration", type=float, default=100.0, help="tau of sampling")
     parser.add_argument("--every", type=float, default=0.25, help="tau between samples")
-    parser.add_argument("--seed", type=int, default=11)
+    parser.add_argument("--seed", type=int, default=11, help="integrator noise")
+    parser.add_argument("--velocity-seed", type=int, default=None,
+                        help="initial velocities (default: --seed)")
     args = parser.parse_args(argv)
     assembly = build_assembly(load_protocol(args.protocol))
     for dt in args.timesteps:
         m = sample(assembly, dt, args.friction, args.warmup, args.duration, args.every,
-                   args.seed)
+                   args.seed, args.seed if args.velocity_seed is None else args.velocity_seed)
         print(f"dt {dt:g}: " + ", ".join(
             f"{k} {m[k]:.5f} +- {m[k + '_se']:.5f}" for k in ("E_wca", "E_fene", "E_bend"))
             + f", KE/n {m['KE']:.4f}", flush=True)

@@ -3,8 +3,8 @@
 # Langevin dynamics at T = 1 until the ring centres have moved one ring diameter (rms,
 # drift removed; ~31 sigma) instead of the reduced 20 tau (~0.1 diameter). Friction 0.1
 # (the states sampled do not depend on it, the time to decorrelate does), dt 0.01 (BAOAB:
-# mean E_bend +0.45 %, E_fene and E_wca -0.02 % against dt 0.005 on the 25-ring start,
-# docs/reproduction.md "Preparation"), checked every 50 tau.
+# mean energies per monomer within the 1.3 % by which two dt-0.005 runs of the 25-ring
+# start differ, E_fene -0.02 %; docs/reproduction.md "Preparation"), checked every 50 tau.
 # Cost: ~1e4-2e4 tau of dynamics, 1e6-2e6 steps: hours on one CPU core, minutes on a GPU.
 # The dynamics run in segments of 1e5 steps, each stored in equilibration_checkpoint.npz:
 # a stopped run resumes from its last segment (--resume), bit for bit on the CPU platform.
