@@ -309,10 +309,11 @@ def _run_line(directory):
             # Stopped before its first step was written (while equilibrating).
             state = run_status(directory)
             equilibration = _equilibration_text(directory)
+            stored = f", equilibration checkpoint at {equilibration}" if equilibration else ""
+            if state == "running":
+                return state, f"{directory}: running, preparing the initial state{stored}"
             return state, (f"{directory}: {state} before step 0 "
-                           f"({record.status.get('error', 'no steps yet')})"
-                           + (f", equilibration checkpoint at {equilibration}"
-                              if equilibration else "") + f"; {resume}")
+                           f"({record.status.get('error', 'no steps yet')}){stored}; {resume}")
         return None
     state, status, rows = record.state, record.status, record.observables
     line = f"{directory}: {state}"

@@ -73,6 +73,7 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     each segment's end; --resume goes on from there, and the run it makes is the
     uninterrupted one's, bit for bit; the stored state goes once step 0 is checkpointed."""
     from openmm_rings import dynamics, io
+    from openmm_rings.cli import _run_line
     from openmm_rings.protocol.run_files import RunFiles
 
     monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 400)  # two intervals of 200 steps
@@ -109,11 +110,15 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
 
     def watching(duration, travel):
         seen.append(json.loads((cut / "status.json").read_text())["status"])
+        seen.append(_run_line(cut)[1])
 
     with monkeypatch.context() as patch:
         patch.setattr(RunFiles, "_equilibration_progress", staticmethod(watching))
         assert main(["run", str(protocol), "--out", str(cut), "--resume"]) == 0
-    assert seen == ["running"] * 3  # 3, 4 and 5 tau: running, not the failure it resumes
+    # 3, 4 and 5 tau: running, not the failure it resumes
+    assert seen[::2] == ["running"] * 3
+    assert seen[1] == f"{cut}: running, preparing the initial state, equilibration checkpoint at "\
+        "2 tau (400 steps)"
     assert "the equilibration resumes from 2 tau (400 steps)" in capsys.readouterr().out
     assert not (cut / "equilibration_checkpoint.npz").exists()
     prepared = [json.loads((d / "equilibration.json").read_text()) for d in (whole, cut)]
