@@ -11,6 +11,7 @@ units under the mapping sigma -> 1 nm, epsilon -> 1 kJ/mol, m -> 1 amu.
 
 import math
 import time
+import warnings
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -129,6 +130,8 @@ class DynamicsCheckpoint:
         The ring diameter the travel is measured in (of the starting state).
     wall_s : float
         Wall time up to this checkpoint (s), summed over the processes that produced it.
+    platform : str
+        The platform of the segment that ended here.
     """
 
     positions: np.ndarray
@@ -138,6 +141,7 @@ class DynamicsCheckpoint:
     segment_steps: int
     ring_diameter: float
     wall_s: float
+    platform: str
 
     def arrays(self):
         """The arrays to store (float64)."""
@@ -225,6 +229,10 @@ def equilibrate(
         if resume.steps % resume.segment_steps or (fixed and resume.steps >= chunk):
             raise ValueError(f"a checkpoint at step {resume.steps} is not a segment end of "
                              "this equilibration")
+        if resume.platform != platform_name:
+            warnings.warn(f"the equilibration stored on {resume.platform} goes on on "
+                          f"{platform_name}: not the state an uninterrupted run prepares",
+                          stacklevel=2)
         current, velocities, steps, spent = (resume.positions, resume.velocities,
                                              resume.steps, resume.wall_s)
         origin, diameter = resume.origin, resume.ring_diameter
@@ -261,7 +269,8 @@ def equilibrate(
             platform.read_evaluation(context)  # raises, naming what broke
         if checkpoint is not None:
             checkpoint(DynamicsCheckpoint(current, velocities, origin, steps, segment,
-                                          diameter, spent + time.perf_counter() - start))
+                                          diameter, spent + time.perf_counter() - start,
+                                          platform_name))
     platform.read_evaluation(context)  # raises on a broken bond or a non-finite state
     final = wrap(_continuous(context), box_length)
     final[:, 2] = 0.0

@@ -124,6 +124,10 @@ def test_an_equilibration_resumed_from_a_segment_repeats_the_uninterrupted_one(
     late = equilibrate(assembly, assembly.positions, assembly.box_length, duration,
                        resume=stored[0], **kwargs)
     assert np.array_equal(late.positions, whole.positions)
+    assert stored[0].platform == "Reference"
+    with pytest.warns(UserWarning, match="stored on CUDA goes on on Reference"):
+        equilibrate(assembly, assembly.positions, assembly.box_length, duration,
+                    resume=dataclasses.replace(stored[0], platform="CUDA"), **kwargs)
     # A state that is no segment end of this run is refused.
     odd = dataclasses.replace(stored[0], steps=stored[0].steps + 1)
     with pytest.raises(ValueError, match="not a segment end"):

@@ -81,7 +81,7 @@ class RunFiles:
             state.arrays(),
             {"protocol_sha256": self.protocol_hash(), "steps": state.steps,
              "segment_steps": state.segment_steps, "ring_diameter": state.ring_diameter,
-             "wall_s": state.wall_s, "platform": self.platform},
+             "wall_s": state.wall_s, "dynamics_platform": state.platform},
         )
 
     def _equilibration_state(self):
@@ -94,7 +94,7 @@ class RunFiles:
             raise ParameterError("--resume", (
                 f"{path} belongs to another protocol; remove it to prepare the run's "
                 "initial state afresh"))
-        if "segment_steps" not in meta:  # stored by the version of 2026-12-18 before them
+        if "segment_steps" not in meta:  # stored by the first version of 2026-12-18 (on CPU)
             initial = self.protocol["initial"]
             meta["segment_steps"] = segment_steps(
                 initial["equilibration_time"], initial["timestep"], initial["center_travel"])
@@ -102,7 +102,8 @@ class RunFiles:
                                                   self.assembly.box_length)
         return DynamicsCheckpoint(arrays["positions"], arrays["velocities"], arrays["origin"],
                                   int(meta["steps"]), int(meta["segment_steps"]),
-                                  float(meta["ring_diameter"]), float(meta["wall_s"]))
+                                  float(meta["ring_diameter"]), float(meta["wall_s"]),
+                                  meta.get("dynamics_platform", "CPU"))
 
     @staticmethod
     def _equilibration_progress(duration, travel):
