@@ -17,8 +17,7 @@ import argparse
 
 import numpy as np
 
-from openmm_rings import platform
-from openmm_rings.dynamics import initial_velocities, langevin_2d_integrator
+from openmm_rings.dynamics import initial_velocities, langevin_context
 from openmm_rings.protocol.prepare import build_assembly, load_protocol
 
 
@@ -37,14 +36,9 @@ def sample(assembly, timestep, friction, warmup, duration, every, seed, velocity
     system = assembly.to_openmm(box)
     for group, force in enumerate(system.getForces()):
         force.setForceGroup(group)
-    integrator = langevin_2d_integrator(1.0, friction, timestep)
-    integrator.setRandomNumberSeed(seed)
-    context = platform.create_context(system, integrator, "CPU")
-    platform.set_configuration(context, assembly.positions, box)
-    mask = np.zeros((n, 3))
-    mask[:, :2] = 1.0
-    integrator.setPerDofVariableByName("mask", mask)
-    context.setVelocities(initial_velocities(assembly, 1.0, velocity_seed))
+    context, integrator = langevin_context(
+        system, assembly.positions, initial_velocities(assembly, 1.0, velocity_seed), box,
+        1.0, friction, timestep, seed, "CPU")
     integrator.step(int(round(warmup / timestep)))
     energies, kinetic = [], []
     for _ in range(int(round(duration / every))):

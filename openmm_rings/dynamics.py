@@ -38,7 +38,7 @@ def langevin_2d_integrator(temperature, friction, timestep):
     -------
     openmm.CustomIntegrator
         Its per-DOF variable ``mask`` must be set to (1, 1, 0) for every particle
-        once a Context exists (:func:`equilibrate` does this).
+        once a Context exists (:func:`langevin_context` does this).
     """
     integrator = openmm.CustomIntegrator(timestep)
     integrator.addGlobalVariable("a", math.exp(-friction * timestep))
@@ -237,16 +237,11 @@ def equilibrate(
                                              resume.steps, resume.wall_s)
         origin, diameter = resume.origin, resume.ring_diameter
     while True:
-        integrator = langevin_2d_integrator(temperature, friction, timestep)
-        integrator.setRandomNumberSeed(_segment_seed(seed, steps // segment))
-        context = platform.create_context(system, integrator, platform_name)
-        platform.set_configuration(context, current, box_length)
+        context, integrator = langevin_context(
+            system, current, velocities, box_length, temperature, friction, timestep,
+            _segment_seed(seed, steps // segment), platform_name)
         if origin is None:
             origin = _continuous(context)
-        mask = np.zeros((assembly.n_monomers, 3))
-        mask[:, :2] = 1.0
-        integrator.setPerDofVariableByName("mask", mask)
-        context.setVelocities(velocities)
         while True:
             taken = min(interval, chunk - steps) if fixed else interval
             integrator.step(taken)
@@ -277,6 +272,40 @@ def equilibrate(
     return Equilibration(final, steps * timestep, steps, rms, diameter, float(center_travel),
                          bool(rms >= center_travel * diameter), platform_name,
                          spent + time.perf_counter() - start)
+
+
+def langevin_context(system, positions, velocities, box_length, temperature, friction,
+                     timestep, seed, platform_name):
+    """A Context ready to run 2-D Langevin dynamics (:func:`langevin_2d_integrator`).
+
+    Parameters
+    ----------
+    system : openmm.System
+        From :meth:`openmm_rings.Assembly.to_openmm` at ``box_length``.
+    positions, velocities : ndarray, shape (N, 3)
+        Coordinates (sigma) and velocities (sigma / tau), z = 0.
+    box_length : float
+    temperature, friction, timestep : float
+        k_B T (epsilon), gamma (1 / tau) and dt (tau).
+    seed : int
+        The integrator's noise seed, in [1, 2^31) (0 makes OpenMM choose one).
+    platform_name : str
+
+    Returns
+    -------
+    context : openmm.Context
+    integrator : openmm.CustomIntegrator
+        Its ``mask`` set to (1, 1, 0) for every particle.
+    """
+    integrator = langevin_2d_integrator(temperature, friction, timestep)
+    integrator.setRandomNumberSeed(seed)
+    context = platform.create_context(system, integrator, platform_name)
+    platform.set_configuration(context, positions, box_length)
+    mask = np.zeros((system.getNumParticles(), 3))
+    mask[:, :2] = 1.0
+    integrator.setPerDofVariableByName("mask", mask)
+    context.setVelocities(velocities)
+    return context, integrator
 
 
 def segment_steps(duration, timestep, center_travel):

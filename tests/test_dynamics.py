@@ -7,8 +7,7 @@ import openmm
 import pytest
 
 from openmm_rings import Assembly, dynamics
-from openmm_rings.dynamics import equilibrate, langevin_2d_integrator
-from openmm_rings.platform import create_context, set_configuration
+from openmm_rings.dynamics import equilibrate, langevin_context
 
 
 def test_equilibrate_keeps_z_zero_and_rings_intact():
@@ -45,13 +44,9 @@ def test_kinetic_temperature_matches_target():
     """Equipartition in 2-D: <v_x^2> = <v_y^2> = kT / m; v_z stays 0. Tolerance 5 %."""
     temperature = 1.3
     assembly = Assembly.generate("M0", n_rings=4, mean_monomers=12, seed=2)
-    integrator = langevin_2d_integrator(temperature, friction=5.0, timestep=0.005)
-    integrator.setRandomNumberSeed(4)
-    context = create_context(assembly.to_openmm(), integrator, "Reference")
-    set_configuration(context, assembly.positions, assembly.box_length)
-    mask = np.zeros((assembly.n_monomers, 3))
-    mask[:, :2] = 1.0
-    integrator.setPerDofVariableByName("mask", mask)
+    context, integrator = langevin_context(
+        assembly.to_openmm(), assembly.positions, np.zeros((assembly.n_monomers, 3)),
+        assembly.box_length, temperature, 5.0, 0.005, 4, "Reference")
     integrator.step(400)
     samples = []
     for _ in range(200):
