@@ -8,6 +8,7 @@ limit): the run directory's ``status.json`` then says ``failed`` with the reason
 """
 
 import argparse
+import math
 import signal
 import sys
 from pathlib import Path
@@ -281,7 +282,8 @@ def _sweep(args):
 
 
 def _equilibration_text(directory):
-    """'<t> tau (<n> steps)' of a run directory's equilibration checkpoint, or ''."""
+    """'<t> tau (<n> steps)[, ring centres moved <d> of <D> diameters]' of a run
+    directory's equilibration checkpoint, or ''."""
     from openmm_rings.io import load_checkpoint
     from openmm_rings.io.layout import EQUILIBRATION_CHECKPOINT_FILE
     from openmm_rings.io.rundir import read_protocol
@@ -290,11 +292,15 @@ def _equilibration_text(directory):
     if not path.is_file():
         return ""
     try:
-        steps = load_checkpoint(path)[1]["steps"]
-        timestep = read_protocol(directory)["initial"]["timestep"]
+        meta = load_checkpoint(path)[1]
+        initial = read_protocol(directory)["initial"]
+        steps, travel = meta["steps"], float(meta.get("travel", "nan"))
+        text = f"{steps * initial['timestep']:g} tau ({steps} steps)"
     except (OSError, ValueError, KeyError, TypeError):  # unreadable: a resume says why
         return f"{path.name}, unreadable"
-    return f"{steps * timestep:g} tau ({steps} steps)"
+    if math.isfinite(travel) and initial.get("center_travel"):  # stored since 2026-12-18
+        text += f", ring centres moved {travel:.2f} of {initial['center_travel']:g} diameters"
+    return text
 
 
 def _run_line(directory):

@@ -132,6 +132,9 @@ class DynamicsCheckpoint:
         Wall time up to this checkpoint (s), summed over the processes that produced it.
     platform : str
         The platform of the segment that ended here.
+    travel : float
+        The rms displacement of the ring centres here, in ring diameters (NaN where a
+        stored state predates it).
     """
 
     positions: np.ndarray
@@ -142,6 +145,7 @@ class DynamicsCheckpoint:
     ring_diameter: float
     wall_s: float
     platform: str
+    travel: float = float("nan")
 
     def arrays(self):
         """The arrays to store (float64)."""
@@ -265,7 +269,7 @@ def equilibrate(
         if checkpoint is not None:
             checkpoint(DynamicsCheckpoint(current, velocities, origin, steps, segment,
                                           diameter, spent + time.perf_counter() - start,
-                                          platform_name))
+                                          platform_name, rms / diameter))
     platform.read_evaluation(context)  # raises on a broken bond or a non-finite state
     final = wrap(_continuous(context), box_length)
     final[:, 2] = 0.0

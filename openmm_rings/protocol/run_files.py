@@ -81,7 +81,8 @@ class RunFiles:
             state.arrays(),
             {"protocol_sha256": self.protocol_hash(), "steps": state.steps,
              "segment_steps": state.segment_steps, "ring_diameter": state.ring_diameter,
-             "wall_s": state.wall_s, "dynamics_platform": state.platform},
+             "wall_s": state.wall_s, "dynamics_platform": state.platform,
+             "travel": state.travel},
         )
 
     def _equilibration_state(self):
@@ -103,7 +104,8 @@ class RunFiles:
         return DynamicsCheckpoint(arrays["positions"], arrays["velocities"], arrays["origin"],
                                   int(meta["steps"]), int(meta["segment_steps"]),
                                   float(meta["ring_diameter"]), float(meta["wall_s"]),
-                                  meta.get("dynamics_platform", "CPU"))
+                                  meta.get("dynamics_platform", "CPU"),
+                                  float(meta.get("travel", "nan")))
 
     @staticmethod
     def _equilibration_progress(duration, travel):

@@ -85,10 +85,11 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     protocol = _bad(tmp_path, text)
     whole, cut = tmp_path / "whole", tmp_path / "cut"
     assert main(["run", str(protocol), "--out", str(whole)]) == 0
-    shown = RunFiles._equilibration_progress
+    shown, moved = RunFiles._equilibration_progress, {}
 
     def stop_at_3_tau(duration, travel):
         shown(duration, travel)
+        moved[round(duration)] = travel
         if duration == pytest.approx(3.0):
             raise KeyboardInterrupt("SIGTERM")
 
@@ -118,7 +119,7 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     # 3, 4 and 5 tau: running, not the failure it resumes
     assert seen[::2] == ["running"] * 3
     assert seen[1] == f"{cut}: running, preparing the initial state, equilibration checkpoint at "\
-        "2 tau (400 steps)"
+        f"2 tau (400 steps), ring centres moved {moved[2]:.2f} of 100 diameters"
     assert "the equilibration resumes from 2 tau (400 steps)" in capsys.readouterr().out
     assert not (cut / "equilibration_checkpoint.npz").exists()
     prepared = [json.loads((d / "equilibration.json").read_text()) for d in (whole, cut)]
