@@ -282,8 +282,8 @@ def _sweep(args):
 
 
 def _equilibration_text(directory):
-    """'<t> tau (<n> steps)[, ring centres moved <d> of <D> diameters]' of a run
-    directory's equilibration checkpoint, or ''."""
+    """A run directory's equilibration checkpoint in words, or '' where it has none:
+    '<t> tau (<n> steps)', and how far the ring centres had moved where it says."""
     from openmm_rings.io import load_checkpoint
     from openmm_rings.io.layout import EQUILIBRATION_CHECKPOINT_FILE
     from openmm_rings.io.rundir import read_protocol
@@ -299,7 +299,8 @@ def _equilibration_text(directory):
     except (OSError, ValueError, KeyError, TypeError):  # unreadable: a resume says why
         return f"{path.name}, unreadable"
     if math.isfinite(travel) and initial.get("center_travel"):  # stored since 2026-12-18
-        text += f", ring centres moved {travel:.2f} of {initial['center_travel']:g} diameters"
+        text += (f", ring centres moved {travel:.2f} ring diameters (of the "
+                 f"{initial['center_travel']:g} asked)")
     return text
 
 

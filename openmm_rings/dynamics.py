@@ -133,8 +133,8 @@ class DynamicsCheckpoint:
     platform : str
         The platform of the segment that ended here.
     travel : float
-        The rms displacement of the ring centres here, in ring diameters (NaN where a
-        stored state predates it).
+        The rms displacement of the ring centres from ``origin`` (drift removed) over
+        ``ring_diameter`` (NaN where a stored state predates it).
     """
 
     positions: np.ndarray

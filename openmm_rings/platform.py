@@ -145,8 +145,9 @@ def cpu_threads():
     and identical on one (``tests/test_dynamics.py``); two 100-ring preparations of one
     protocol ended 1e-7 apart in their ring-centre travel and quenched 0.46 sigma apart.
     One thread makes a protocol's preparation repeat bit for bit, and keeps a sweep's
-    workers (one core each) from oversubscribing the node; ``OPENMM_CPU_THREADS=N``
-    trades that for speed.
+    workers (one core each) from oversubscribing the node. ``OPENMM_CPU_THREADS=N``
+    gives up the repeat; it speeds up the force evaluations only (the 2-D Langevin
+    preparation is no faster on two threads: benchmarks/RESULTS.md).
     """
     return os.environ.get("OPENMM_CPU_THREADS", "1")
 

@@ -99,14 +99,19 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     assert (cut / "equilibration_checkpoint.npz").exists()
     assert not (cut / "checkpoint.npz").exists()
     capsys.readouterr()
-    # as the first version of this file stored it: no segment length or ring diameter
+    assert main(["status", str(cut)]) == 0
+    assert capsys.readouterr().out.endswith(
+        f"equilibration checkpoint at 2 tau (400 steps), ring centres moved {moved[2]:.2f} "
+        f"ring diameters (of the 100 asked); resume: openmm-rings run {cut / 'protocol.yaml'} "
+        f"--out {cut} --resume\n")
+    # as the first version of this file stored it: no segment length, diameter or travel
     arrays, meta = io.load_checkpoint(cut / "equilibration_checkpoint.npz")
     io.save_checkpoint(cut / "equilibration_checkpoint.npz", arrays,
                        {k: v for k, v in meta.items() if k not in ("segment_steps",
-                                                                   "ring_diameter")})
+                                                                   "ring_diameter", "travel")})
     assert main(["status", str(cut)]) == 0
     assert ("failed before step 0 (interrupted by SIGTERM), equilibration checkpoint at 2 tau "
-            "(400 steps)") in capsys.readouterr().out
+            "(400 steps); resume") in capsys.readouterr().out
     seen = []
 
     def watching(duration, travel):
@@ -119,7 +124,7 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     # 3, 4 and 5 tau: running, not the failure it resumes
     assert seen[::2] == ["running"] * 3
     assert seen[1] == f"{cut}: running, preparing the initial state, equilibration checkpoint at "\
-        f"2 tau (400 steps), ring centres moved {moved[2]:.2f} of 100 diameters"
+        "2 tau (400 steps)"
     assert "the equilibration resumes from 2 tau (400 steps)" in capsys.readouterr().out
     assert not (cut / "equilibration_checkpoint.npz").exists()
     prepared = [json.loads((d / "equilibration.json").read_text()) for d in (whole, cut)]
