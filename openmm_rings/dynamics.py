@@ -12,7 +12,7 @@ units under the mapping sigma -> 1 nm, epsilon -> 1 kJ/mol, m -> 1 amu.
 import math
 import time
 import warnings
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 import openmm
@@ -75,10 +75,12 @@ class Equilibration:
     reached : bool
         Whether the criterion was met (True for a fixed duration).
     platform : str
-        The platform of the process that finished it (a resumed run may have begun on
-        another).
+        The platform of the process that finished it.
     wall_s : float
         Wall time (s), summed over the processes whose segments it kept.
+    platform_steps : dict of str to int
+        Time steps run on each platform, over every process that took part (a resumed
+        run may have begun on another platform; the sum is ``steps``).
     """
 
     positions: np.ndarray
@@ -90,6 +92,7 @@ class Equilibration:
     reached: bool
     platform: str
     wall_s: float
+    platform_steps: dict
 
     def record(self):
         """The JSON-ready fields (everything but the positions)."""
@@ -135,6 +138,9 @@ class DynamicsCheckpoint:
     travel : float
         The rms displacement of the ring centres from ``origin`` (drift removed) over
         ``ring_diameter`` (NaN where a stored state predates it).
+    platform_steps : dict of str to int
+        Time steps run on each platform up to here (empty: all ``steps`` on
+        ``platform``, as a state stored before this was kept is read).
     """
 
     positions: np.ndarray
@@ -146,6 +152,11 @@ class DynamicsCheckpoint:
     wall_s: float
     platform: str
     travel: float = float("nan")
+    platform_steps: dict = field(default_factory=dict)
+
+    def history(self):
+        """``platform_steps``, with a state that predates it credited to ``platform``."""
+        return dict(self.platform_steps) or {self.platform: self.steps}
 
     def arrays(self):
         """The arrays to store (float64)."""
@@ -218,7 +229,7 @@ def equilibrate(
     if chunk == 0:
         final = wrap(np.asarray(positions, dtype=float), box_length)
         return Equilibration(final, 0.0, 0, 0.0, diameter, float(center_travel), True,
-                             platform_name, time.perf_counter() - start)
+                             platform_name, time.perf_counter() - start, {})
     system = assembly.to_openmm(box_length)
     fixed = center_travel == 0  # a fixed duration, itself cut into segments if long
     segment = segment_steps(duration, timestep, center_travel) if resume is None \
@@ -228,7 +239,7 @@ def equilibrate(
     if resume is None:
         current, velocities, steps, spent = positions, initial_velocities(
             assembly, temperature, seed), 0, 0.0
-        origin = None
+        origin, history = None, {}
     else:
         if resume.steps % resume.segment_steps or (fixed and resume.steps >= chunk):
             raise ValueError(f"a checkpoint at step {resume.steps} is not a segment end of "
@@ -239,7 +250,7 @@ def equilibrate(
                           stacklevel=2)
         current, velocities, steps, spent = (resume.positions, resume.velocities,
                                              resume.steps, resume.wall_s)
-        origin, diameter = resume.origin, resume.ring_diameter
+        origin, diameter, history = resume.origin, resume.ring_diameter, resume.history()
     while True:
         context, integrator = langevin_context(
             system, current, velocities, box_length, temperature, friction, timestep,
@@ -250,6 +261,7 @@ def equilibrate(
             taken = min(interval, chunk - steps) if fixed else interval
             integrator.step(taken)
             steps += taken
+            history[platform_name] = history.get(platform_name, 0) + taken
             rms = _center_rms(assembly, _continuous(context) - origin)
             if progress is not None:
                 progress(steps * timestep, rms / diameter)
@@ -269,13 +281,13 @@ def equilibrate(
         if checkpoint is not None:
             checkpoint(DynamicsCheckpoint(current, velocities, origin, steps, segment,
                                           diameter, spent + time.perf_counter() - start,
-                                          platform_name, rms / diameter))
+                                          platform_name, rms / diameter, dict(history)))
     platform.read_evaluation(context)  # raises on a broken bond or a non-finite state
     final = wrap(_continuous(context), box_length)
     final[:, 2] = 0.0
     return Equilibration(final, steps * timestep, steps, rms, diameter, float(center_travel),
                          bool(rms >= center_travel * diameter), platform_name,
-                         spent + time.perf_counter() - start)
+                         spent + time.perf_counter() - start, history)
 
 
 def langevin_context(system, positions, velocities, box_length, temperature, friction,

@@ -79,7 +79,9 @@ def test_runs_until_the_ring_centres_have_travelled():
                         max_duration=3.0)
     assert not short.reached and short.steps == 600
     assert set(short.record()) == {"duration", "steps", "center_rms", "ring_diameter",
-                                   "center_travel", "reached", "platform", "wall_s"}
+                                   "center_travel", "reached", "platform", "wall_s",
+                                   "platform_steps"}
+    assert short.platform_steps == {"Reference": 600}
 
 
 @pytest.mark.parametrize("travel, duration, segment, stored_at, total", [
@@ -120,9 +122,18 @@ def test_an_equilibration_resumed_from_a_segment_repeats_the_uninterrupted_one(
                        resume=stored[0], **kwargs)
     assert np.array_equal(late.positions, whole.positions)
     assert stored[0].platform == "Reference"
-    with pytest.warns(UserWarning, match="stored on CUDA goes on on Reference"):
-        equilibrate(assembly, assembly.positions, assembly.box_length, duration,
-                    resume=dataclasses.replace(stored[0], platform="CUDA"), **kwargs)
+    assert [s.platform_steps for s in stored] == [{"Reference": n} for n in stored_at]
+    assert resumed.platform_steps == whole.platform_steps == {"Reference": total}
+    # A run that changes platform keeps both in its record, each with its steps;
+    # a state stored before the history was kept credits its steps to its platform.
+    first = stored[0].steps
+    for moved in (dataclasses.replace(stored[0], platform="CUDA", platform_steps={"CUDA": first}),
+                  dataclasses.replace(stored[0], platform="CUDA", platform_steps={})):
+        with pytest.warns(UserWarning, match="stored on CUDA goes on on Reference"):
+            mixed = equilibrate(assembly, assembly.positions, assembly.box_length, duration,
+                                resume=moved, **kwargs)
+        assert mixed.platform == "Reference"
+        assert mixed.platform_steps == {"CUDA": first, "Reference": total - first}
     # A state that is no segment end of this run is refused.
     odd = dataclasses.replace(stored[0], steps=stored[0].steps + 1)
     with pytest.raises(ValueError, match="not a segment end"):

@@ -82,7 +82,7 @@ class RunFiles:
             {"protocol_sha256": self.protocol_hash(), "steps": state.steps,
              "segment_steps": state.segment_steps, "ring_diameter": state.ring_diameter,
              "wall_s": state.wall_s, "dynamics_platform": state.platform,
-             "travel": state.travel},
+             "travel": state.travel, "platform_steps": state.history()},
         )
 
     def _equilibration_state(self):
@@ -105,7 +105,8 @@ class RunFiles:
                                   int(meta["steps"]), int(meta["segment_steps"]),
                                   float(meta["ring_diameter"]), float(meta["wall_s"]),
                                   meta.get("dynamics_platform", "CPU"),
-                                  float(meta.get("travel", "nan")))
+                                  float(meta.get("travel", "nan")),
+                                  dict(meta.get("platform_steps", {})))
 
     @staticmethod
     def _equilibration_progress(duration, travel):

@@ -104,11 +104,13 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
         f"equilibration checkpoint at 2 tau (400 steps), ring centres moved {moved[2]:.2f} "
         f"ring diameters (of the 100 asked); resume: openmm-rings run {cut / 'protocol.yaml'} "
         f"--out {cut} --resume\n")
-    # as the first version of this file stored it: no segment length, diameter or travel
+    # as the first version of this file stored it: no segment length, diameter, travel or
+    # platform history (the steps before it are credited to the platform it names)
     arrays, meta = io.load_checkpoint(cut / "equilibration_checkpoint.npz")
+    assert meta["platform_steps"] == {meta["dynamics_platform"]: 400}
     io.save_checkpoint(cut / "equilibration_checkpoint.npz", arrays,
-                       {k: v for k, v in meta.items() if k not in ("segment_steps",
-                                                                   "ring_diameter", "travel")})
+                       {k: v for k, v in meta.items() if k not in (
+                           "segment_steps", "ring_diameter", "travel", "platform_steps")})
     assert main(["status", str(cut)]) == 0
     assert ("failed before step 0 (interrupted by SIGTERM), equilibration checkpoint at 2 tau "
             "(400 steps); resume") in capsys.readouterr().out
@@ -130,6 +132,7 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     prepared = [json.loads((d / "equilibration.json").read_text()) for d in (whole, cut)]
     assert prepared[0]["steps"] == prepared[1]["steps"] == 1000
     assert prepared[0]["center_rms"] == prepared[1]["center_rms"]
+    assert prepared[1]["platform_steps"] == {prepared[1]["platform"]: 1000}
     frames = [read_frames(d / "trajectory.nc") for d in (whole, cut)]
     assert np.array_equal(frames[0]["positions"], frames[1]["positions"])
 
