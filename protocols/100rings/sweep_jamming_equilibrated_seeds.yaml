@@ -5,7 +5,7 @@
 # rho_J 0.1081 and 0.1039 with Z_J 4.06 and 3.32, against 0.1026 +- 0.0013 and 3.21 +- 0.20
 # over the five 20 tau seeds (docs/reproduction.md, "Preparation"): only several
 # independent equilibrated starts measure the preparation's mean effect. ~1.3e4 tau of
-# dynamics a run (~3.5 h on one CPU core, resumable from its segments; minutes on a GPU),
+# dynamics a run (~4 h on one CPU core, resumable from its segments; minutes on a GPU),
 # then ~10 min of steps.
 #
 #   openmm-rings sweep protocols/100rings/sweep_jamming_equilibrated_seeds.yaml --out runs/equilibrated_seeds
