@@ -262,7 +262,7 @@ def equilibrate(
             integrator.step(taken)
             steps += taken
             history[platform_name] = history.get(platform_name, 0) + taken
-            rms = _center_rms(assembly, _continuous(context) - origin)
+            rms = center_rms(assembly, _continuous(context) - origin)
             if progress is not None:
                 progress(steps * timestep, rms / diameter)
             done = steps >= chunk if fixed else (rms >= center_travel * diameter
@@ -391,8 +391,22 @@ def _continuous(context):
     return np.asarray(state.getPositions(asNumpy=True).value_in_unit(openmm.unit.nanometer))
 
 
-def _center_rms(assembly, displacement):
-    """rms over rings of the centre displacement (mean of its monomers'), drift removed."""
+def center_rms(assembly, displacement):
+    """The rms over rings of the centre displacement, the mean drift removed.
+
+    Parameters
+    ----------
+    assembly : openmm_rings.Assembly
+    displacement : ndarray, shape (N, 3)
+        Each monomer's displacement along its continuous (unwrapped) path (reduced
+        length); z is ignored.
+
+    Returns
+    -------
+    float
+        sqrt(<|c_i - <c>|^2>) over rings i, with c_i the mean displacement of ring i's
+        monomers (reduced length): the travel :func:`equilibrate` stops on.
+    """
     d = displacement[:, :2] - displacement[:, :2].mean(axis=0)
     ring = assembly.topology.ring_index
     sizes = np.bincount(ring)

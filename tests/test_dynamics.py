@@ -162,7 +162,7 @@ def test_centre_displacement_and_diameter_against_constructed_values():
     shift = np.zeros((assembly.n_monomers, 3))
     shift[assembly.ring_index == 0, 0] = 1.0
     shift[assembly.ring_index == 1, 1] = 3.0
-    assert dynamics._center_rms(assembly, shift) == pytest.approx(np.sqrt(0.25 + 2.25))
+    assert dynamics.center_rms(assembly, shift) == pytest.approx(np.sqrt(0.25 + 2.25))
     n, radius = 12, 2.5
     angle = 2 * np.pi * np.arange(n) / n
     ring = np.column_stack([radius * np.cos(angle) + 5, radius * np.sin(angle) + 0.5,

@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 
 from openmm_rings import io
-from openmm_rings.dynamics import _center_rms
+from openmm_rings.dynamics import center_rms
 from openmm_rings.io.layout import EQUILIBRATION_CHECKPOINT_FILE, PROTOCOL_FILE, TOPOLOGY_FILE
 from openmm_rings.io.rundir import read_protocol
 from openmm_rings.protocol.prepare import build_assembly, load_protocol, protocol_hash
@@ -50,7 +50,7 @@ def main(argv=None):
         sys.exit(f"refused: {args.out} exists")
     arrays, meta = io.load_checkpoint(args.source / EQUILIBRATION_CHECKPOINT_FILE)
     assembly = build_assembly(new)
-    travel = _center_rms(assembly, arrays["positions"] - arrays["origin"]) / meta["ring_diameter"]
+    travel = center_rms(assembly, arrays["positions"] - arrays["origin"]) / meta["ring_diameter"]
     tmp = args.out.with_name(args.out.name + ".tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
