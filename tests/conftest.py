@@ -1,5 +1,6 @@
 """Shared fixtures: tiny assemblies and the LAMMPS reference vectors."""
 
+import contextlib
 import ctypes
 import sys
 from pathlib import Path
@@ -63,3 +64,29 @@ def overlapping_assembly():
     positions[:, :2] += rng.normal(scale=0.05, size=(assembly.n_monomers, 2))
     positions[:, :2] += 0.5 * length
     return assembly, positions, length
+
+
+@pytest.fixture
+def stop_equilibration_at():
+    """A context manager factory: within ``stop_equilibration_at(tau)``, a run's
+    preparation stops as on SIGTERM right after its progress line at ``tau``; the
+    context yields the travel (ring diameters) shown at each whole tau until then."""
+    from openmm_rings.protocol.run_files import RunFiles
+
+    shown = RunFiles._equilibration_progress
+
+    @contextlib.contextmanager
+    def stopping(tau):
+        moved = {}
+
+        def stop(duration, travel):
+            shown(duration, travel)
+            moved[round(duration)] = travel
+            if duration == pytest.approx(tau):
+                raise KeyboardInterrupt("SIGTERM")
+
+        with pytest.MonkeyPatch.context() as patch:
+            patch.setattr(RunFiles, "_equilibration_progress", staticmethod(stop))
+            yield moved
+
+    return stopping

@@ -67,7 +67,7 @@ def test_preparation_runs_until_the_rings_have_travelled(tiny_protocol, tmp_path
 
 
 def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
-    tiny_protocol, tmp_path, monkeypatch, capsys
+    tiny_protocol, tmp_path, monkeypatch, capsys, stop_equilibration_at
 ):
     """A long preparation (hours at 100 rings on a CPU) stores its Langevin state at
     each segment's end; --resume goes on from there, and the run it makes is the
@@ -85,16 +85,7 @@ def test_an_equilibration_stopped_mid_way_resumes_from_its_last_segment(
     protocol = _bad(tmp_path, text)
     whole, cut = tmp_path / "whole", tmp_path / "cut"
     assert main(["run", str(protocol), "--out", str(whole)]) == 0
-    shown, moved = RunFiles._equilibration_progress, {}
-
-    def stop_at_3_tau(duration, travel):
-        shown(duration, travel)
-        moved[round(duration)] = travel
-        if duration == pytest.approx(3.0):
-            raise KeyboardInterrupt("SIGTERM")
-
-    with monkeypatch.context() as patch:
-        patch.setattr(RunFiles, "_equilibration_progress", staticmethod(stop_at_3_tau))
+    with stop_equilibration_at(3.0) as moved:
         assert main(["run", str(protocol), "--out", str(cut)]) == 130
     assert (cut / "equilibration_checkpoint.npz").exists()
     assert not (cut / "checkpoint.npz").exists()

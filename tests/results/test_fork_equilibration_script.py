@@ -9,7 +9,6 @@ import pytest
 
 from openmm_rings import dynamics
 from openmm_rings.cli import main
-from openmm_rings.protocol.run_files import RunFiles
 
 SCRIPT = (Path(__file__).resolve().parents[2] / "docs" / "reproduction" / "preparation"
           / "fork_equilibration.py")
@@ -33,20 +32,11 @@ def _protocol(tmp_path, name, travel, seed=1):
 
 
 def test_a_fork_goes_on_from_the_stored_segment_along_the_source_trajectory(
-    tmp_path, monkeypatch
+    tmp_path, monkeypatch, stop_equilibration_at
 ):
     monkeypatch.setattr(dynamics, "SEGMENT_STEPS", 400)  # two intervals of 200 steps
     source, out = tmp_path / "source", tmp_path / "fork"
-    shown, moved = RunFiles._equilibration_progress, {}
-
-    def stop_at_3_tau(duration, travel):
-        shown(duration, travel)
-        moved[round(duration)] = travel
-        if duration == pytest.approx(3.0):
-            raise KeyboardInterrupt("SIGTERM")
-
-    with monkeypatch.context() as patch:
-        patch.setattr(RunFiles, "_equilibration_progress", staticmethod(stop_at_3_tau))
+    with stop_equilibration_at(3.0) as moved:
         assert main(["run", str(_protocol(tmp_path, "far", 100.0)), "--out",
                      str(source)]) == 130
     script = runpy.run_path(str(SCRIPT))
