@@ -16,8 +16,9 @@ on the CPU afterwards. The directories touched are packed into ``OUT/prepared.ta
         protocols/100rings/sweep_jamming_equilibrated_seeds.yaml=.gpu/equilibrated_seeds
 
 A sweep entry runs its runs as ``openmm-rings sweep`` would (each in ``DIR/<run name>``,
-its resolved protocol from the sweep file), one after another, so that ``openmm-rings
-sweep`` resumes them later. See ``benchmarks/gpu_env.sh`` for what the device needs.
+its resolved protocol from the sweep file, written to a temporary file that the child's
+"continue with" line names), one after another, so that ``openmm-rings sweep`` resumes
+them later. See ``benchmarks/gpu_env.sh`` for what the device needs.
 """
 
 import argparse
