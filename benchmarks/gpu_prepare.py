@@ -36,7 +36,7 @@ import yaml
 from openmm_rings.io.layout import CHECKPOINT_FILE, LOCK_FILE
 from openmm_rings.io.rundir import is_done
 from openmm_rings.protocol.prepare import holds_files
-from openmm_rings.sweep.spec import load_sweep
+from openmm_rings.sweep.spec import is_sweep_file, load_sweep
 
 GRACE_S = 60
 """Seconds a stopped child has to write its state before it is killed."""
@@ -60,8 +60,7 @@ def tasks(entry, scratch):
     if not directory:
         raise SystemExit(f"{entry!r}: expected PROTOCOL=DIR")
     path, directory = Path(path), Path(directory)
-    raw = yaml.safe_load(path.read_text())
-    if not (isinstance(raw, dict) and "axes" in raw):
+    if not is_sweep_file(path):
         return [(path, directory)]
     out = []
     for run in load_sweep(path).runs:

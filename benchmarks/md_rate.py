@@ -91,10 +91,12 @@ def breakdown(assembly, temperature, friction, timestep, steps):
     context = _cpu_context(system, openmm.VerletIntegrator(timestep), assembly)
     names = {0: "WCA (CustomNonbondedForce)", 1: "FENE (CustomBondForce)",
              2: "bending (CustomAngleForce)"}
+    forces = {}
     for group, name in names.items():
-        print(f"  {name}: {_force_ms(context, {group})[0]:.2f} ms", flush=True)
-    total, wca = _force_ms(context, set(names))[0], _force_ms(context, {0})[1]
-    print(f"  all three: {total:.2f} ms", flush=True)
+        ms, forces[group] = _force_ms(context, {group})
+        print(f"  {name}: {ms:.2f} ms", flush=True)
+    print(f"  all three: {_force_ms(context, set(names))[0]:.2f} ms", flush=True)
+    wca = forces[0]
     builtin = _cpu_context(_lennard_jones_wca(system, assembly.constants.sigma),
                            openmm.VerletIntegrator(timestep), assembly)
     ms, lj = _force_ms(builtin, {0})

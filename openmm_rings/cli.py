@@ -48,17 +48,12 @@ def _demo(args):
 
 
 def _validate(args):
-    import yaml
-
     from openmm_rings.protocol import Run, load_protocol
     from openmm_rings.protocol.fork import plan_fork
     from openmm_rings.sweep import load_sweep
+    from openmm_rings.sweep.spec import is_sweep_file
 
-    try:
-        raw = yaml.safe_load(Path(args.protocol).read_text())
-    except (OSError, yaml.YAMLError):
-        raw = None  # load_protocol reports it, naming the file
-    if isinstance(raw, dict) and "axes" in raw:
+    if is_sweep_file(args.protocol):
         sweep = load_sweep(args.protocol)
         runs = [Run(run.protocol, directory=".") for run in sweep.runs]
         print(

@@ -3,6 +3,7 @@
 import contextlib
 import ctypes
 import sys
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -90,3 +91,23 @@ def stop_equilibration_at():
             yield moved
 
     return stopping
+
+
+TINY_SWEEP_BASE = textwrap.dedent("""\
+    name: tiny
+    system: {parameter_set: M0, n_rings: 4, mean_monomers: 12}
+    initial: {equilibration_time: 0.5}
+    step: {alpha: 0.99, platform: Reference}
+    schedule:
+      - to: 0.6
+      - repeat: 2
+        legs: [{to: 0.5}, {to: 0.6}]
+    output: {every: 0, checkpoint_every: 3}
+    """)
+
+
+@pytest.fixture
+def tiny_sweep_base():
+    """A sweep's base protocol without a seed (the axes give it): 4 rings, a compression
+    and two cycles on the Reference platform."""
+    return TINY_SWEEP_BASE

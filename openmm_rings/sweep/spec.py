@@ -68,6 +68,17 @@ class Sweep:
     axes: tuple
 
 
+def is_sweep_file(path):
+    """Whether the YAML file at ``path`` is a sweep (a mapping with ``axes``) rather than a
+    protocol; False for a file that cannot be read or parsed (the protocol loader then
+    reports it, naming the file)."""
+    try:
+        raw = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError):
+        return False
+    return isinstance(raw, dict) and "axes" in raw
+
+
 def load_sweep(path):
     """Read, validate and expand a sweep file.
 

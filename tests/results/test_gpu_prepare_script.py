@@ -3,7 +3,6 @@ packed so that the CPU side resumes them (the sweep's runs as the sweep's own)."
 
 import runpy
 import tarfile
-import textwrap
 from pathlib import Path
 
 from openmm_rings.io.rundir import read_status
@@ -11,29 +10,19 @@ from openmm_rings.sweep import load_sweep, run_task
 
 SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "gpu_prepare.py"
 
-BASE = textwrap.dedent("""\
-    name: tiny
-    system: {parameter_set: M0, n_rings: 4, mean_monomers: 12}
-    initial: {equilibration_time: 0.5}
-    step: {alpha: 0.99, platform: Reference}
-    schedule:
-      - to: 0.6
-      - repeat: 3
-        legs: [{to: 0.5}, {to: 0.6}]
-    output: {every: 0, checkpoint_every: 3}
-    """)
-
-
 def _commands(out):
     """The command lines prepare.log records, one per child run."""
     return [line for line in (out / "prepare.log").read_text().splitlines()
             if line.startswith("$ ")]
 
 
-def test_prepare_only_stops_each_run_at_step_0_and_the_sweep_resumes_them(tmp_path):
-    (tmp_path / "base.yaml").write_text(BASE)
+def test_prepare_only_stops_each_run_at_step_0_and_the_sweep_resumes_them(
+    tmp_path, tiny_sweep_base
+):
+    base = tiny_sweep_base.replace("repeat: 2", "repeat: 3")  # outlasts the 0.5 s poll
+    (tmp_path / "base.yaml").write_text(base)
     (tmp_path / "sweep.yaml").write_text("base: base.yaml\naxes: {seed: [1, 2]}\n")
-    (tmp_path / "one.yaml").write_text(BASE.replace("n_rings: 4,", "n_rings: 4, seed: 7,"))
+    (tmp_path / "one.yaml").write_text(base.replace("n_rings: 4,", "n_rings: 4, seed: 7,"))
     script = runpy.run_path(str(SCRIPT))
     runs, out = tmp_path / "runs", tmp_path / "out"
     entries = [f"{tmp_path / 'one.yaml'}={runs / 'one'}",

@@ -3,7 +3,6 @@
 import io
 import os
 import signal
-import textwrap
 import threading
 import time
 
@@ -14,23 +13,12 @@ from openmm_rings.io import read_observables
 from openmm_rings.protocol.observe import COLUMNS
 from openmm_rings.sweep import load_sweep, make_client, run_sweep, run_task
 
-BASE = textwrap.dedent("""\
-    name: tiny
-    system: {parameter_set: M0, n_rings: 4, mean_monomers: 12}
-    initial: {equilibration_time: 0.5}
-    step: {alpha: 0.99, platform: Reference}
-    schedule:
-      - to: 0.6
-      - repeat: 2
-        legs: [{to: 0.5}, {to: 0.6}]
-    output: {every: 0, checkpoint_every: 3}
-    """)
 SWEEP = "base: base.yaml\naxes: {seed: [1, 2, 3]}\ncluster: {kind: local, workers: 2}\n"
 
 
 @pytest.fixture
-def sweep(tmp_path):
-    (tmp_path / "base.yaml").write_text(BASE)
+def sweep(tmp_path, tiny_sweep_base):
+    (tmp_path / "base.yaml").write_text(tiny_sweep_base)
     (tmp_path / "sweep.yaml").write_text(SWEEP)
     return load_sweep(tmp_path / "sweep.yaml")
 
