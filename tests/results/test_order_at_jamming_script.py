@@ -1,0 +1,85 @@
+"""docs/reproduction/preparation/order_at_jamming.py: N_def at the start, at the jamming
+frame and at the end of the first compression, and the rank correlations per group."""
+
+import csv
+import runpy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from openmm_rings.cli import main as cli
+from openmm_rings.results.rundir import RunDirectory
+from openmm_rings.results.structure import FrameStructures
+
+SCRIPT = (Path(__file__).resolve().parents[2] / "docs" / "reproduction" / "preparation"
+          / "order_at_jamming.py")
+
+
+@pytest.fixture(scope="module")
+def jittered(tmp_path_factory, synthetic):
+    """A synthetic run with a frame per step, each frame's lattice jittered differently."""
+    spacing = synthetic.length(0) / synthetic.COLUMNS
+
+    def perturb(info, centers, angles):
+        centers += np.random.default_rng(info["step"]).normal(0.0, 0.25 * spacing,
+                                                               centers.shape)
+
+    run = synthetic.write_run(tmp_path_factory.mktemp("runs") / "jittered", n_cycles=2,
+                              every=1, perturb=perturb)
+    assert cli(["analyze", str(run), "--no-figures"]) == 0
+    return run
+
+
+def test_the_three_frames_are_the_start_the_jamming_step_and_the_compression_end(
+        jittered, synthetic, tmp_path):
+    out = tmp_path / "order.csv"
+    script = runpy.run_path(str(SCRIPT))
+    script["main"]([str(jittered), f"{jittered}={jittered / 'analysis'}", "--labels", "a",
+                    "b", "--groups", "g", "g", "--out", str(out)])
+    rows = list(csv.DictReader(open(out)))
+    assert [r["run"] for r in rows] == ["a", "b"] and rows[0] == {**rows[1], "run": "a"}
+    jamming = next(csv.DictReader(open(jittered / "analysis" / "jamming.csv")))
+    # The synthetic first compression jams at grid point J_JAM, one step per grid point,
+    # and ends at J_T; one frame per step, so frame = step.
+    assert int(jamming["frame"]) == synthetic.J_JAM
+    n_def = FrameStructures(RunDirectory(jittered))
+    values = {frame: n_def(frame).defect_content for frame in range(synthetic.J_T + 2)}
+    start, at_j, end = 0, synthetic.J_JAM, synthetic.J_T
+    # The jitter gives these frames N_def unlike their neighbours', so a wrong frame shows.
+    assert len({values[start], values[at_j], values[end]}) == 3
+    assert values[at_j] not in (values[at_j - 1], values[at_j + 1])
+    assert values[end] not in (values[end - 1], values[end + 1])
+    assert float(rows[0]["N_def_start"]) == values[start]
+    assert float(rows[0]["N_def_J"]) == values[at_j]
+    assert float(rows[0]["N_def_end"]) == values[end]
+    assert float(rows[0]["rho_J"]) == pytest.approx(synthetic.density(synthetic.J_JAM),
+                                                    rel=1e-12)
+    assert float(rows[0]["rho_b"]) == pytest.approx(synthetic.density(synthetic.J_BUCKLE),
+                                                    rel=1e-12)
+    assert int(rows[0]["rings"]) == synthetic.N_RINGS
+
+
+def test_rank_correlations_per_group_of_three_or_more():
+    correlations = runpy.run_path(str(SCRIPT))["correlations"]
+    rows = [{"group": "x", "N_def_start": 20 - n, "N_def_J": n, "rho_J": 0.11 - 0.001 * n,
+             "Z_J": z, "Z_J_no_rattlers": z}
+            for n, z in ((2, 3.0), (5, 3.5), (9, 3.2), (12, 3.1))]
+    rows += [{"group": "few", "N_def_start": n, "N_def_J": n, "rho_J": 0.1, "Z_J": 3.0,
+              "Z_J_no_rattlers": 3.0} for n in (1, 2)]
+    out = correlations(rows)
+    assert list(out) == ["x"]
+    assert out["x"][("N_def_J", "rho_J")] == pytest.approx(-1.0)
+    assert out["x"][("N_def_start", "rho_J")] == pytest.approx(1.0)
+    # ranks of Z_J 1, 4, 3, 2 against 1, 2, 3, 4: 1 - 6 * (0 + 4 + 0 + 4) / (4 * 15) = 0.2
+    assert out["x"][("N_def_J", "Z_J")] == pytest.approx(0.2)
+    assert out["x"][("N_def_start", "Z_J")] == pytest.approx(-0.2)
+
+
+def test_labels_and_groups_must_match_the_runs(jittered, tmp_path, capsys):
+    script = runpy.run_path(str(SCRIPT))
+    with pytest.raises(SystemExit) as stop:
+        script["main"]([str(jittered), "--labels", "a", "b", "--groups", "g",
+                        "--out", str(tmp_path / "x.csv")])
+    assert stop.value.code == 2 and "one label and one group" in capsys.readouterr().err
+    assert not (tmp_path / "x.csv").exists()
