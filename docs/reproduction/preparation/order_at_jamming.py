@@ -31,11 +31,6 @@ from openmm_rings.results.rundir import RunDirectory
 from openmm_rings.results.structure import FrameStructures
 
 
-def _defects(structures, frame):
-    """N_def of a frame."""
-    return structures(frame).defect_content
-
-
 def row(entry, label, group):
     """The order row of one ``RUN`` or ``RUN=TABLES`` entry."""
     path, _, tables = entry.partition("=")
@@ -48,9 +43,9 @@ def row(entry, label, group):
     return {"run": label, "group": group, "rho_J": float(jamming["rho_J"]),
             "Z_J": float(jamming["Z"]), "Z_J_no_rattlers": float(jamming["Z_2"]),
             "rho_b": float(branch["rho_b"]),
-            "N_def_start": _defects(structures, 0),
-            "N_def_J": _defects(structures, int(jamming["frame"])),
-            "N_def_end": _defects(structures, run.frames_of_leg(run.first_compression)[-1]),
+            "N_def_start": structures(0).defect_content,
+            "N_def_J": structures(int(jamming["frame"])).defect_content,
+            "N_def_end": structures(run.frames_of_leg(run.first_compression)[-1]).defect_content,
             "rings": run.n_rings}
 
 
