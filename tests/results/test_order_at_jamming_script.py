@@ -3,6 +3,7 @@ frame and at the end of the first compression, and the rank correlations per gro
 
 import csv
 import runpy
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -81,5 +82,42 @@ def test_labels_and_groups_must_match_the_runs(jittered, tmp_path, capsys):
     with pytest.raises(SystemExit) as stop:
         script["main"]([str(jittered), "--labels", "a", "b", "--groups", "g",
                         "--out", str(tmp_path / "x.csv")])
-    assert stop.value.code == 2 and "one label and one group" in capsys.readouterr().err
+    assert stop.value.code == 2 and "one label, one group" in capsys.readouterr().err
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_a_retake_gives_n_def_at_its_frame_densities(jittered, synthetic, tmp_path):
+    # A retake that took the same steps: here a copy of the run itself, which has a frame
+    # at every grid point; N_def at density(j) must be that of frame j.
+    retake = tmp_path / "retake"
+    shutil.copytree(jittered, retake, ignore=shutil.ignore_patterns("analysis"))
+    out = tmp_path / "order.csv"
+    j1, j2 = synthetic.J_JAM - 1, synthetic.J_JAM  # N_def unlike (the test above)
+    script = runpy.run_path(str(SCRIPT))
+    script["main"]([str(jittered), str(jittered), "--labels", "a", "b", "--groups", "g", "g",
+                    "--below", str(retake), "-", "--densities",
+                    f"{synthetic.density(j1):.6f}", f"{synthetic.density(j2):.6f}",
+                    "--out", str(out)])
+    rows = list(csv.DictReader(open(out)))
+    n_def = FrameStructures(RunDirectory(jittered))
+    keys = [f"N_def_{synthetic.density(j):.3f}" for j in (j1, j2)]
+    assert float(rows[0][keys[0]]) == n_def(j1).defect_content
+    assert float(rows[0][keys[1]]) == n_def(j2).defect_content
+    assert n_def(j1).defect_content != n_def(j2).defect_content
+    assert rows[1][keys[0]] == rows[1][keys[1]] == ""  # no retake: empty cells
+
+
+def test_a_retake_that_left_the_source_steps_is_refused(jittered, tmp_path):
+    retake = tmp_path / "other_path"
+    shutil.copytree(jittered, retake, ignore=shutil.ignore_patterns("analysis"))
+    table = retake / "observables.csv"
+    rows = list(csv.DictReader(open(table)))
+    rows[4]["E"] = repr(float(rows[4]["E"]) + 1e-9)  # another minimum from row 4 on
+    with open(table, "w", newline="") as f:  # the run's own line ends
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    script = runpy.run_path(str(SCRIPT))
+    with pytest.raises(ValueError, match="at row 4"):
+        script["main"]([str(jittered), "--labels", "a", "--groups", "g", "--below",
+                        str(retake), "--out", str(tmp_path / "x.csv")])

@@ -9,13 +9,23 @@ at the jamming step (the frame
 ``jamming.csv`` names for the first leg: ``output.jamming_frames``) and at the last
 frame of the first compression, next to rho_J, Z_J with and without rattlers and rho_b;
 then, per group of runs (``--groups``, e.g. the system), Spearman's rank correlation of
-rho_J and Z_J with N_def at the start and at jamming::
+rho_J and Z_J with N_def at the start and at jamming.
+
+A packing that jams late also has more steps to order in, so N_def at jamming alone
+cannot say whether the order comes first. ``--below`` names, per run, a retake of its
+first compression from the same quenched state to a density below every rho_J of the
+group, with frames at ``--densities`` (``protocols/100rings/sweep_order_below_jamming.yaml``;
+``-`` for none): its N_def at each of those densities is a column ``N_def_<rho>``,
+correlated with rho_J and Z_J as the others. The retake must have taken the source's
+steps: a row of its ``observables.csv`` whose energy or pressure differs from the source's is an
+error, since its frames would then belong to another path::
 
     L=docs/reproduction/live; A=docs/reproduction
     python $A/preparation/order_at_jamming.py \\
         $L/seeds_100/seed-1_system-M0=$A/seeds_100/seed-1_system-M0 \\
         $L/equilibrated_M0=$A/preparation/equilibrated_M0 \\
         --labels "seed 1 (20 tau)" "seed 1 (1.01 diameters)" --groups M0 M0 \\
+        --below runs/below_jamming/seeds/seed-1_system-M0 - --densities 0.095 0.100 \\
         --out $A/preparation/order_at_jamming.csv
 
 An entry is ``RUN`` (tables in ``RUN/analysis``) or ``RUN=TABLES``.
@@ -25,14 +35,19 @@ import argparse
 import csv
 from pathlib import Path
 
+import numpy as np
 from scipy.stats import spearmanr
 
 from openmm_rings.results.rundir import RunDirectory
 from openmm_rings.results.structure import FrameStructures
 
 
-def row(entry, label, group):
-    """The order row of one ``RUN`` or ``RUN=TABLES`` entry."""
+def row(entry, label, group, below=None, densities=()):
+    """The order row of one ``RUN`` or ``RUN=TABLES`` entry.
+
+    ``below`` (a retake's run directory, or None) gives the ``N_def_<rho>`` columns, one
+    per density of ``densities``.
+    """
     path, _, tables = entry.partition("=")
     path = Path(path)
     tables = Path(tables) if tables else path / "analysis"
@@ -40,13 +55,46 @@ def row(entry, label, group):
     branch = next(csv.DictReader(open(tables / "branches.csv")))  # the first compression
     run = RunDirectory(path)
     structures = FrameStructures(run)
-    return {"run": label, "group": group, "rho_J": float(jamming["rho_J"]),
+    out = {"run": label, "group": group, "rho_J": float(jamming["rho_J"]),
             "Z_J": float(jamming["Z"]), "Z_J_no_rattlers": float(jamming["Z_2"]),
             "rho_b": float(branch["rho_b"]),
             "N_def_start": structures(0).defect_content,
             "N_def_J": structures(int(jamming["frame"])).defect_content,
             "N_def_end": structures(run.frames_of_leg(run.first_compression)[-1]).defect_content,
             "rings": run.n_rings}
+    if below is not None:
+        out |= below_jamming(run, RunDirectory(below), densities)
+    return out
+
+
+def below_jamming(source, retake, densities):
+    """``{"N_def_<rho>": N_def}`` of ``retake``'s first-compression frames at ``densities``.
+
+    Raises
+    ------
+    ValueError
+        If ``retake`` left ``source``'s steps (a row's E or P differs) or holds no frame
+        within half a grid step of one of ``densities``.
+    """
+    steps = min(retake.n_rows, source.n_rows)
+    mine, theirs = retake.observables, source.observables
+    same = mine["step"][:steps] == theirs["step"][:steps]
+    for key in ("E", "P"):
+        same &= mine[key][:steps] == theirs[key][:steps]
+    # The retake's last row may be a part step to its schedule's end, off the grid.
+    same[-1] |= not np.isclose(mine["rho"][steps - 1], theirs["rho"][steps - 1], rtol=1e-12)
+    if not same.all():
+        raise ValueError(f"{retake.path} leaves the steps of {source.path} at row "
+                         f"{int(np.argmin(same))}: its frames are of another path")
+    structures = FrameStructures(retake)
+    out = {}
+    for rho in densities:
+        found = [f for f, leg in retake.frames_at_density(rho) if leg == retake.first_compression]
+        if not found:
+            raise ValueError(f"{retake.path} has no frame at rho = {rho} in its first "
+                             "compression (output.densities)")
+        out[f"N_def_{rho:.3f}"] = structures(found[0]).defect_content
+    return out
 
 
 def correlations(rows):
@@ -55,8 +103,9 @@ def correlations(rows):
     Returns
     -------
     dict
-        ``{group: {(order, value): rho}}`` for order ``N_def_start`` and ``N_def_J``
-        and value ``rho_J``, ``Z_J`` and ``Z_J_no_rattlers``.
+        ``{group: {(order, value): rho}}`` for order ``N_def_start``, ``N_def_J`` and
+        each ``N_def_<rho>`` that every run of the group has, and value ``rho_J``,
+        ``Z_J`` and ``Z_J_no_rattlers``.
     """
     out = {}
     for group in dict.fromkeys(r["group"] for r in rows):
@@ -66,7 +115,8 @@ def correlations(rows):
         out[group] = {
             (order, key): float(spearmanr([r[order] for r in mine],
                                           [r[key] for r in mine]).statistic)
-            for order in ("N_def_start", "N_def_J")
+            for order in [k for k in mine[0] if k.startswith("N_def") and k != "N_def_end"
+                          and all(k in r for r in mine)]
             for key in ("rho_J", "Z_J", "Z_J_no_rattlers")}
     return out
 
@@ -76,13 +126,21 @@ def main(argv=None):
     parser.add_argument("runs", nargs="+", metavar="RUN[=TABLES]")
     parser.add_argument("--labels", nargs="+", required=True)
     parser.add_argument("--groups", nargs="+", required=True)
+    parser.add_argument("--below", nargs="+", metavar="RETAKE",
+                        help="per run, its retake below jamming, or - for none")
+    parser.add_argument("--densities", nargs="+", type=float, default=[0.100],
+                        help="the retakes' frame densities to read N_def at")
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
-    if not len(args.runs) == len(args.labels) == len(args.groups):
-        parser.error("give one label and one group per run")
-    rows = [row(*entry) for entry in zip(args.runs, args.labels, args.groups, strict=True)]
+    below = args.below or ["-"] * len(args.runs)
+    if not len(args.runs) == len(args.labels) == len(args.groups) == len(below):
+        parser.error("give one label, one group and (with --below) one retake per run")
+    rows = [row(entry, label, group, None if retake == "-" else retake, args.densities)
+            for entry, label, group, retake in zip(args.runs, args.labels, args.groups,
+                                                   below, strict=True)]
+    fields = list(dict.fromkeys(k for r in rows for k in r))
     with open(args.out, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer = csv.DictWriter(f, fieldnames=fields, restval="")
         writer.writeheader()
         writer.writerows(rows)
     for r in rows:
