@@ -28,15 +28,20 @@ error, since its frames would then belong to another path::
         --below runs/below_jamming/seeds/seed-1_system-M0 - --densities 0.095 0.100 \\
         --out $A/preparation/order_at_jamming.csv
 
-An entry is ``RUN`` (tables in ``RUN/analysis``) or ``RUN=TABLES``.
+An entry is ``RUN`` (tables in ``RUN/analysis``) or ``RUN=TABLES``. ``--keep TABLE``
+starts from the rows of an earlier output (their retakes were checked when it was
+written) and adds the runs given, so one new run does not need every retake again. Each
+correlation is printed with two p-values: scipy's t approximation and, for groups of up
+to 10 runs, the exact two-sided permutation p (every pairing of the ranks).
 """
 
 import argparse
 import csv
+import itertools
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import spearmanr
+from scipy.stats import rankdata, spearmanr
 
 from openmm_rings.results.rundir import RunDirectory
 from openmm_rings.results.structure import FrameStructures
@@ -121,6 +126,33 @@ def correlations(rows):
     return out
 
 
+def exact_p(x, y):
+    """Exact two-sided permutation p of Spearman's rho of ``x`` and ``y`` (n <= 10).
+
+    The fraction of the n! pairings of the ranks whose |rho| is at least the observed
+    one (ties keep their average ranks); None for n > 10.
+    """
+    if len(x) > 10:
+        return None
+    rx, ry = rankdata(x), rankdata(y)
+    rx, ry = rx - rx.mean(), ry - ry.mean()
+    scale = np.sqrt((rx**2).sum() * (ry**2).sum())
+    if scale == 0.0:
+        return None
+    observed = abs(rx @ ry) / scale
+    pairings = np.array(list(itertools.permutations(ry)))
+    return float(np.mean(np.abs(pairings @ rx) / scale >= observed - 1e-12))
+
+
+def kept_rows(table):
+    """The rows of an earlier output, its numbers as written and empty cells dropped."""
+    def number(text):
+        return int(text) if text.lstrip("-").isdigit() else float(text)
+
+    return [{k: v if k in ("run", "group") else number(v) for k, v in r.items() if v != ""}
+            for r in csv.DictReader(open(table))]
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", metavar="RUN[=TABLES]")
@@ -130,14 +162,20 @@ def main(argv=None):
                         help="per run, its retake below jamming, or - for none")
     parser.add_argument("--densities", nargs="+", type=float, default=[0.100],
                         help="the retakes' frame densities to read N_def at")
+    parser.add_argument("--keep", type=Path, metavar="TABLE",
+                        help="an earlier output whose rows come first")
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     below = args.below or ["-"] * len(args.runs)
     if not len(args.runs) == len(args.labels) == len(args.groups) == len(below):
         parser.error("give one label, one group and (with --below) one retake per run")
-    rows = [row(entry, label, group, None if retake == "-" else retake, args.densities)
-            for entry, label, group, retake in zip(args.runs, args.labels, args.groups,
-                                                   below, strict=True)]
+    rows = kept_rows(args.keep) if args.keep else []
+    twice = {(r["group"], r["run"]) for r in rows} & set(zip(args.groups, args.labels, strict=True))
+    if twice:
+        parser.error(f"--keep {args.keep} already has {sorted(twice)}")
+    rows += [row(entry, label, group, None if retake == "-" else retake, args.densities)
+             for entry, label, group, retake in zip(args.runs, args.labels, args.groups,
+                                                    below, strict=True)]
     fields = list(dict.fromkeys(k for r in rows for k in r))
     with open(args.out, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=fields, restval="")
@@ -148,8 +186,12 @@ def main(argv=None):
               f"({r['Z_J_no_rattlers']:.2f}) N_def {r['N_def_start']:g} / "
               f"{r['N_def_J']:g} / {r['N_def_end']:g}")
     for group, values in correlations(rows).items():
-        print(f"{group}: Spearman " + ", ".join(f"{key} ~ {order} {value:+.2f}"
-                                                for (order, key), value in values.items()))
+        mine = [r for r in rows if r["group"] == group]
+        for (order, key), value in values.items():
+            x, y = [r[order] for r in mine], [r[key] for r in mine]
+            exact = exact_p(x, y)
+            print(f"{group}: Spearman {key} ~ {order} {value:+.2f} (p {spearmanr(x, y).pvalue:.3f}"
+                  + (f", exact {exact:.3f})" if exact is not None else ")"))
 
 
 if __name__ == "__main__":
