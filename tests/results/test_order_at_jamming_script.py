@@ -2,12 +2,14 @@
 frame and at the end of the first compression, and the rank correlations per group."""
 
 import csv
+import itertools
 import runpy
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.stats import spearmanr
 
 from openmm_rings.cli import main as cli
 from openmm_rings.results.rundir import RunDirectory
@@ -121,3 +123,32 @@ def test_a_retake_that_left_the_source_steps_is_refused(jittered, tmp_path):
     with pytest.raises(ValueError, match="at row 4"):
         script["main"]([str(jittered), "--labels", "a", "--groups", "g", "--below",
                         str(retake), "--out", str(tmp_path / "x.csv")])
+
+
+def test_exact_permutation_p_counts_the_pairings_at_least_as_extreme():
+    exact_p = runpy.run_path(str(SCRIPT))["exact_p"]
+    # n = 4, perfect order: only the identity and the reversal reach |rho| = 1: 2 / 24.
+    assert exact_p([1, 2, 3, 4], [10, 20, 30, 40]) == pytest.approx(2 / 24)
+    # Brute force over the 5! pairings, by scipy's rho of each.
+    x, y = [3.0, 1.0, 4.0, 1.5, 5.0], [2.0, 7.0, 1.0, 8.0, 2.5]
+    observed = abs(spearmanr(x, y).statistic)
+    count = sum(abs(spearmanr(x, list(p)).statistic) >= observed - 1e-12
+                for p in itertools.permutations(y))
+    assert exact_p(x, y) == pytest.approx(count / 120)
+    assert exact_p(list(range(11)), list(range(11))) is None
+
+
+def test_keep_adds_runs_to_an_earlier_table(jittered, tmp_path, capsys):
+    script = runpy.run_path(str(SCRIPT))
+    first, both = tmp_path / "first.csv", tmp_path / "both.csv"
+    script["main"]([str(jittered), "--labels", "a", "--groups", "g", "--out", str(first)])
+    script["main"]([str(jittered), "--labels", "b", "--groups", "g", "--keep", str(first),
+                    "--out", str(both)])
+    rows = list(csv.DictReader(open(both)))
+    assert [r["run"] for r in rows] == ["a", "b"]
+    assert rows[0] == {**rows[1], "run": "a"} == next(csv.DictReader(open(first)))
+    with pytest.raises(SystemExit) as stop:  # the same run and group twice
+        script["main"]([str(jittered), "--labels", "a", "--groups", "g", "--keep",
+                        str(first), "--out", str(tmp_path / "x.csv")])
+    assert stop.value.code == 2 and "already has" in capsys.readouterr().err
+    assert not (tmp_path / "x.csv").exists()
