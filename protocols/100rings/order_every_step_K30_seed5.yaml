@@ -5,7 +5,7 @@
 # whether that ordering runs ahead of jamming (N_def already low while P = 0, as in M0)
 # or comes with the jamming step. The first compression retaken from the run's quenched
 # state (--from, --at-step 0: the same steps row for row) to 0.1090, one step past rho_J.
-# ~25 min on one core.
+# ~12 min on one core.
 #
 #   openmm-rings run protocols/100rings/order_every_step_K30_seed5.yaml \
 #       --out runs/below_jamming/every_step_K30_seed-5 \

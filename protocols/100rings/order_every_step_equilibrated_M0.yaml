@@ -4,10 +4,10 @@
 # retaken from the run's quenched state (--from, --at-step 0: the same steps row for row)
 # to 0.1045, one step past its rho_J (0.1039), with a frame at every step, to see whether
 # the defects it loses between 0.0998 and rho_J go before the jamming step or with it.
-# ~10 min on one core.
+# ~6 min on one core.
 #
 #   openmm-rings run protocols/100rings/order_every_step_equilibrated_M0.yaml \
-#       --out runs/below_jamming/every_step_equilibrated_M0 \
+#       --out runs/below_jamming/every_step_equilibrated_M0_seed-3 \
 #       --from runs/equilibrated_seeds/seed-3 --at-step 0
 name: order_every_step_equilibrated_M0_100rings
 system: {parameter_set: M0, n_rings: 100}

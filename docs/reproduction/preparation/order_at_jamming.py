@@ -102,27 +102,34 @@ def below_jamming(source, retake, densities):
     return out
 
 
+def paired_columns(rows):
+    """``(group, order, value, x, y)`` for every correlation :func:`correlations` takes.
+
+    Per group of three or more runs: order ``N_def_start``, ``N_def_J`` and each
+    ``N_def_<rho>`` that every run of the group has (its column ``x``), against value
+    ``rho_J``, ``Z_J`` and ``Z_J_no_rattlers`` (``y``), one entry per run.
+    """
+    for group in dict.fromkeys(r["group"] for r in rows):
+        mine = [r for r in rows if r["group"] == group]
+        if len(mine) < 3:
+            continue
+        for order in [k for k in mine[0] if k.startswith("N_def") and k != "N_def_end"
+                      and all(k in r for r in mine)]:
+            for key in ("rho_J", "Z_J", "Z_J_no_rattlers"):
+                yield group, order, key, [r[order] for r in mine], [r[key] for r in mine]
+
+
 def correlations(rows):
     """Spearman's rho of rho_J and Z_J with N_def, per group of three or more runs.
 
     Returns
     -------
     dict
-        ``{group: {(order, value): rho}}`` for order ``N_def_start``, ``N_def_J`` and
-        each ``N_def_<rho>`` that every run of the group has, and value ``rho_J``,
-        ``Z_J`` and ``Z_J_no_rattlers``.
+        ``{group: {(order, value): rho}}`` over :func:`paired_columns`.
     """
     out = {}
-    for group in dict.fromkeys(r["group"] for r in rows):
-        mine = [r for r in rows if r["group"] == group]
-        if len(mine) < 3:
-            continue
-        out[group] = {
-            (order, key): float(spearmanr([r[order] for r in mine],
-                                          [r[key] for r in mine]).statistic)
-            for order in [k for k in mine[0] if k.startswith("N_def") and k != "N_def_end"
-                          and all(k in r for r in mine)]
-            for key in ("rho_J", "Z_J", "Z_J_no_rattlers")}
+    for group, order, key, x, y in paired_columns(rows):
+        out.setdefault(group, {})[(order, key)] = float(spearmanr(x, y).statistic)
     return out
 
 
@@ -130,7 +137,8 @@ def exact_p(x, y):
     """Exact two-sided permutation p of Spearman's rho of ``x`` and ``y`` (n <= 10).
 
     The fraction of the n! pairings of the ranks whose |rho| is at least the observed
-    one (ties keep their average ranks); None for n > 10.
+    one (ties keep their average ranks); None for n > 10, or where rho is undefined (a
+    constant column).
     """
     if len(x) > 10:
         return None
@@ -185,13 +193,10 @@ def main(argv=None):
         print(f"{r['group']} {r['run']}: rho_J {r['rho_J']:.4f} Z_J {r['Z_J']:.2f} "
               f"({r['Z_J_no_rattlers']:.2f}) N_def {r['N_def_start']:g} / "
               f"{r['N_def_J']:g} / {r['N_def_end']:g}")
-    for group, values in correlations(rows).items():
-        mine = [r for r in rows if r["group"] == group]
-        for (order, key), value in values.items():
-            x, y = [r[order] for r in mine], [r[key] for r in mine]
-            exact = exact_p(x, y)
-            print(f"{group}: Spearman {key} ~ {order} {value:+.2f} (p {spearmanr(x, y).pvalue:.3f}"
-                  + (f", exact {exact:.3f})" if exact is not None else ")"))
+    for group, order, key, x, y in paired_columns(rows):
+        result, exact = spearmanr(x, y), exact_p(x, y)
+        print(f"{group}: Spearman {key} ~ {order} {result.statistic:+.2f} "
+              f"(p {result.pvalue:.3f}" + (f", exact {exact:.3f})" if exact is not None else ")"))
 
 
 if __name__ == "__main__":
