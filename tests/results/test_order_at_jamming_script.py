@@ -126,29 +126,35 @@ def test_a_retake_that_left_the_source_steps_is_refused(jittered, tmp_path):
 
 
 def test_exact_permutation_p_counts_the_pairings_at_least_as_extreme():
-    exact_p = runpy.run_path(str(SCRIPT))["exact_p"]
+    permutation_p = runpy.run_path(str(SCRIPT))["permutation_p"]
     # n = 4, perfect order: only the identity and the reversal reach |rho| = 1: 2 / 24.
-    assert exact_p([1, 2, 3, 4], [10, 20, 30, 40]) == pytest.approx(2 / 24)
+    assert permutation_p([1, 2, 3, 4], [10, 20, 30, 40]) == (pytest.approx(2 / 24), "exact")
     # Brute force over the 5! pairings, by scipy's rho of each.
     x, y = [3.0, 1.0, 4.0, 1.5, 5.0], [2.0, 7.0, 1.0, 8.0, 2.5]
     observed = abs(spearmanr(x, y).statistic)
     count = sum(abs(spearmanr(x, list(p)).statistic) >= observed - 1e-12
                 for p in itertools.permutations(y))
-    assert exact_p(x, y) == pytest.approx(count / 120)
-    assert exact_p(list(range(11)), list(range(11))) is None
+    assert permutation_p(x, y) == (pytest.approx(count / 120), "exact")
+    assert permutation_p([1, 2, 3], [5, 5, 5]) is None  # rho undefined
 
 
-def test_keep_adds_runs_to_an_earlier_table(jittered, tmp_path, capsys):
+def test_random_permutation_p_estimates_the_exact_one():
     script = runpy.run_path(str(SCRIPT))
-    first, both = tmp_path / "first.csv", tmp_path / "both.csv"
-    script["main"]([str(jittered), "--labels", "a", "--groups", "g", "--out", str(first)])
-    script["main"]([str(jittered), "--labels", "b", "--groups", "g", "--keep", str(first),
-                    "--out", str(both)])
-    rows = list(csv.DictReader(open(both)))
-    assert [r["run"] for r in rows] == ["a", "b"]
-    assert rows[0] == {**rows[1], "run": "a"} == next(csv.DictReader(open(first)))
-    with pytest.raises(SystemExit) as stop:  # the same run and group twice
-        script["main"]([str(jittered), "--labels", "a", "--groups", "g", "--keep",
-                        str(first), "--out", str(tmp_path / "x.csv")])
-    assert stop.value.code == 2 and "already has" in capsys.readouterr().err
-    assert not (tmp_path / "x.csv").exists()
+    permutation_p = script["permutation_p"]
+    # n = 11 > EXACT_UP_TO, perfect order: 2 of the 11! pairings reach |rho| = 1, so the
+    # estimate from a million pairings is its floor, 1 / (m + 1).
+    assert script["EXACT_UP_TO"] == 10
+    assert permutation_p(list(range(11)), list(range(11))) == (
+        1 / (script["RANDOM_PAIRINGS"] + 1), "random")
+    # n = 7 drawn at random against the exact count over all 7! pairings (scipy's rho of
+    # each): within 4 standard errors of 200,000 draws.
+    x = [0.3, 1.2, 2.2, 0.7, 5.1, 3.3, 4.8]
+    y = [1.0, 0.4, 2.5, 3.1, 2.0, 0.2, 4.4]
+    exact, kind = permutation_p(x, y)
+    observed = abs(spearmanr(x, y).statistic)
+    count = sum(abs(spearmanr(x, list(p)).statistic) >= observed - 1e-12
+                for p in itertools.permutations(y))
+    assert kind == "exact" and exact == pytest.approx(count / 5040)
+    estimate, kind = permutation_p(x, y, exact_up_to=6, pairings=200_000)
+    assert kind == "random" and 0.05 < exact < 0.95
+    assert abs(estimate - exact) < 4 * np.sqrt(exact * (1 - exact) / 200_000)

@@ -31,8 +31,9 @@ error, since its frames would then belong to another path::
 An entry is ``RUN`` (tables in ``RUN/analysis``) or ``RUN=TABLES``. ``--keep TABLE``
 starts from the rows of an earlier output (their retakes were checked when it was
 written) and adds the runs given, so one new run does not need every retake again. Each
-correlation is printed with two p-values: scipy's t approximation and, for groups of up
-to 10 runs, the exact two-sided permutation p (every pairing of the ranks).
+correlation is printed with two p-values: scipy's t approximation and the two-sided
+permutation p, exact (every pairing of the ranks) for groups of up to 10 runs, from a
+million seeded random pairings above that.
 """
 
 import argparse
@@ -133,23 +134,45 @@ def correlations(rows):
     return out
 
 
-def exact_p(x, y):
-    """Exact two-sided permutation p of Spearman's rho of ``x`` and ``y`` (n <= 10).
+EXACT_UP_TO = 10
+"""Largest group whose permutation p enumerates every pairing (10! = 3,628,800)."""
+RANDOM_PAIRINGS = 1_000_000
+"""Random pairings (seeded) that estimate the permutation p of a larger group."""
 
-    The fraction of the n! pairings of the ranks whose |rho| is at least the observed
-    one (ties keep their average ranks); None for n > 10, or where rho is undefined (a
-    constant column).
+
+def permutation_p(x, y, exact_up_to=EXACT_UP_TO, pairings=RANDOM_PAIRINGS, seed=0):
+    """Two-sided permutation p of Spearman's rho of ``x`` and ``y``.
+
+    For n <= ``exact_up_to``, the fraction of the n! pairings of the ranks whose |rho| is
+    at least the observed one (exact); above it, (k + 1) / (m + 1) over m = ``pairings``
+    random pairings drawn with ``seed``, k of them at least as extreme (an estimate with
+    standard error ~sqrt(p / m), never 0). Ties keep their average ranks.
+
+    Returns
+    -------
+    tuple (float, str) or None
+        The p and ``"exact"`` or ``"random"``; None where rho is undefined (a constant
+        column).
     """
-    if len(x) > 10:
-        return None
     rx, ry = rankdata(x), rankdata(y)
     rx, ry = rx - rx.mean(), ry - ry.mean()
     scale = np.sqrt((rx**2).sum() * (ry**2).sum())
     if scale == 0.0:
         return None
-    observed = abs(rx @ ry) / scale
-    pairings = np.array(list(itertools.permutations(ry)))
-    return float(np.mean(np.abs(pairings @ rx) / scale >= observed - 1e-12))
+    observed = abs(rx @ ry) / scale - 1e-12
+    if len(x) <= exact_up_to:
+        permutations = itertools.permutations(ry)
+        count = total = 0
+        while chunk := list(itertools.islice(permutations, 500_000)):
+            count += int(np.sum(np.abs(np.array(chunk) @ rx) / scale >= observed))
+            total += len(chunk)
+        return count / total, "exact"
+    rng = np.random.default_rng(seed)
+    count = 0
+    for start in range(0, pairings, 100_000):
+        drawn = rng.permuted(np.tile(ry, (min(100_000, pairings - start), 1)), axis=1)
+        count += int(np.sum(np.abs(drawn @ rx) / scale >= observed))
+    return (count + 1) / (pairings + 1), "random"
 
 
 def kept_rows(table):
@@ -194,9 +217,9 @@ def main(argv=None):
               f"({r['Z_J_no_rattlers']:.2f}) N_def {r['N_def_start']:g} / "
               f"{r['N_def_J']:g} / {r['N_def_end']:g}")
     for group, order, key, x, y in paired_columns(rows):
-        result, exact = spearmanr(x, y), exact_p(x, y)
-        print(f"{group}: Spearman {key} ~ {order} {result.statistic:+.2f} "
-              f"(p {result.pvalue:.3f}" + (f", exact {exact:.3f})" if exact is not None else ")"))
+        result, permuted = spearmanr(x, y), permutation_p(x, y)
+        print(f"{group}: Spearman {key} ~ {order} {result.statistic:+.2f} (p {result.pvalue:.3f}"
+              + (f", {permuted[1]} {permuted[0]:.3f})" if permuted else ")"))
 
 
 if __name__ == "__main__":
