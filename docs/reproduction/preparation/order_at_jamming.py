@@ -160,19 +160,26 @@ def permutation_p(x, y, exact_up_to=EXACT_UP_TO, pairings=RANDOM_PAIRINGS, seed=
     if scale == 0.0:
         return None
     observed = abs(rx @ ry) / scale - 1e-12
-    if len(x) <= exact_up_to:
-        permutations = itertools.permutations(ry)
-        count = total = 0
-        while chunk := list(itertools.islice(permutations, 500_000)):
-            count += int(np.sum(np.abs(np.array(chunk) @ rx) / scale >= observed))
-            total += len(chunk)
-        return count / total, "exact"
+    exact = len(x) <= exact_up_to
+    count = total = 0
+    for block in pairing_blocks(ry, None if exact else pairings, seed):
+        count += int(np.sum(np.abs(block @ rx) / scale >= observed))
+        total += len(block)
+    return (count / total, "exact") if exact else ((count + 1) / (total + 1), "random")
+
+
+def pairing_blocks(ranks, pairings, seed):
+    """Blocks of reorderings of ``ranks``, shape (k, n) each: all n! of them in blocks of
+    500,000 where ``pairings`` is None, else ``pairings`` random ones drawn with ``seed``
+    in blocks of 100,000."""
+    if pairings is None:
+        permutations = itertools.permutations(ranks)
+        while block := list(itertools.islice(permutations, 500_000)):
+            yield np.array(block)
+        return
     rng = np.random.default_rng(seed)
-    count = 0
     for start in range(0, pairings, 100_000):
-        drawn = rng.permuted(np.tile(ry, (min(100_000, pairings - start), 1)), axis=1)
-        count += int(np.sum(np.abs(drawn @ rx) / scale >= observed))
-    return (count + 1) / (pairings + 1), "random"
+        yield rng.permuted(np.tile(ranks, (min(100_000, pairings - start), 1)), axis=1)
 
 
 def kept_rows(table):
