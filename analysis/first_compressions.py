@@ -5,11 +5,13 @@ analysed first (``openmm-rings analyze RUN``: its ``analysis/branches.csv`` and
 ``analysis/jamming.csv``): one CSV row per run with rho_J, the jamming step's P, Z_J
 with and without rattlers (2-core), the held rho_J (the onset from which P stays above
 P_J: a compression can jam, unjam and jam again), Z there and Z at P = 1e-3
-(:func:`openmm_rings.analysis.value_at_pressure`), rho_b from the chi_a rule, the B
-maximum, the number of steps and the minimizer's wall time; P interpolated at common densities
-(``--densities``, linear in ln rho between the steps; NaN outside the steps run); a
-figure of P(rho) (``--figure``) and one of Z against P on the jammed steps
-(``--z-figure``), where the jamming steps' Z_J sit on each run's Z(P) curve.
+(:func:`openmm_rings.analysis.value_at_pressure`), rho_b from the chi_a rule and the B
+maximum (each NaN where the compression stops within
+:data:`openmm_rings.analysis.PEAK_MARGIN` of it: a maximum at the run's end is where it
+stopped, not a buckling density), the number of steps and the minimizer's wall time; P
+interpolated at common densities (``--densities``, linear in ln rho between the steps;
+NaN outside the steps run); a figure of P(rho) (``--figure``) and one of Z against P on
+the jammed steps (``--z-figure``), where the jamming steps' Z_J sit on each run's Z(P) curve.
 
 An input may also be the CSV of ``benchmarks/lammps_crosscheck.py`` (LAMMPS on the same
 start and boxes): its row is computed from the LAMMPS columns by the same functions
@@ -32,6 +34,7 @@ from openmm_rings.analysis import (
     buckling_density,
     bulk_modulus,
     held_jamming,
+    interior_peak,
     jamming_density,
     z_at_jamming,
 )
@@ -52,8 +55,8 @@ def row(run, label, densities):
            "Z_J": float(branches[0]["Z_J"]), "Z_J_no_rattlers": _float(jamming[0]["Z_2"]),
            "rattlers": _count(_float(jamming[0]["rattlers_2"])),
            **_held(rho, pressure, obs["Z"][first]),
-           "rho_b": float(branches[0]["rho_b"]),
-           "rho_B_max": float(branches[0]["rho_B_max"]),
+           "rho_b": interior_peak(float(branches[0]["rho_b"]), rho[-1]),
+           "rho_B_max": interior_peak(float(branches[0]["rho_B_max"]), rho[-1]),
            "wall_s": float(np.sum(obs["wall_s"][first])),
            "solves": int(np.sum(obs["newton_solves"][first])), "iterations": 0}
     return _with_pressures(out, rho, pressure, obs["Z"][first], densities)
@@ -75,9 +78,9 @@ def lammps_row(path, label, densities):
            "Z_J_no_rattlers": float(column["Z_2_lammps"][k]) if k is not None else float("nan"),
            "rattlers": _count(column["rattlers_lammps"][k]) if k is not None else -1,
            **_held(rho, pressure, column["Z_lammps"]),
-           "rho_b": buckling_density(rho, column["chi_a_lammps"],
-                                     rho_j if np.isfinite(rho_j) else None),
-           "rho_B_max": float(rho[np.argmax(modulus)]),
+           "rho_b": interior_peak(buckling_density(
+               rho, column["chi_a_lammps"], rho_j if np.isfinite(rho_j) else None), rho[-1]),
+           "rho_B_max": interior_peak(float(rho[np.argmax(modulus)]), rho[-1]),
            "wall_s": float(np.sum(column["wall_s_lammps"])), "solves": 0,
            "iterations": int(np.sum(column["iterations_lammps"]))}
     return _with_pressures(out, rho, pressure, column["Z_lammps"], densities)

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from openmm_rings.analysis import held_jamming
+from openmm_rings.analysis import held_jamming, interior_peak
 from openmm_rings.io.layout import FORK_FILE, OBSERVABLES_FILE, STATUS_FILE, TOPOLOGY_FILE
 from openmm_rings.protocol.prepare import build_assembly, load_protocol
 from openmm_rings.results import TABLES as REGISTRY
@@ -275,9 +275,10 @@ def seed_runs(folders, out, analyze_runs=True):
         compression ends jammed, "rho_J held, first compression" (the onset from which
         P stays above P_J) and "Z at P = 1e-3, first compression" (``jamming.csv``'s
         ``Z_P_ref``, NaN when unbracketed), and "rho_b, first compression" (chi_a rule)
-        and "rho at max B, first compression" where they lie :data:`PEAK_MARGIN` before
-        the run's last density. A system, seed and size that an earlier folder gave is
-        not repeated (a sweep taken further by forks holds the same first compression).
+        and "rho at max B, first compression" where they lie
+        :data:`~openmm_rings.analysis.PEAK_MARGIN` before the run's last density. A
+        system, seed and size that an earlier folder gave is not repeated (a sweep taken
+        further by forks holds the same first compression).
     """
     facts, rows, given = {}, [], set()
     for folder in folders:
@@ -330,23 +331,17 @@ def _held_rows(observables):
             ("Z at P = 1e-3, first compression", z_ref)]
 
 
-PEAK_MARGIN = 0.05
-"""A sweep run's chi_a or B maximum counts as rho_b only if the run went on this far past
-it (in ln rho, ~5 %): far enough to have seen the peak's far side, so a run that stops
-short of buckling (the 0.110 sweep) gives no rho_b rather than its last rise."""
-
-
 def _buckling_rows(first):
     """("rho_b, first compression", chi_a rule) and ("rho at max B, first compression")
-    from the first ``branches.csv`` row, each only where it lies :data:`PEAK_MARGIN`
-    before the branch's last density: a maximum at or near the end is where the run
-    stopped, not a buckling density."""
+    from the first ``branches.csv`` row, each only where
+    :func:`openmm_rings.analysis.interior_peak` keeps it: a maximum at or near the
+    branch's last density is where the run stopped, not a buckling density."""
     if not first:
         return []
     row = first[0]
-    return [(quantity, row[key]) for quantity, key in (
-        ("rho_b, first compression", "rho_b"), ("rho at max B, first compression", "rho_B_max"))
-        if not _missing(row[key]) and math.log(row["rho_end"] / row[key]) >= PEAK_MARGIN]
+    values = [(quantity, interior_peak(row[key], row["rho_end"])) for quantity, key in (
+        ("rho_b, first compression", "rho_b"), ("rho at max B, first compression", "rho_B_max"))]
+    return [(quantity, value) for quantity, value in values if not math.isnan(value)]
 
 
 def _facts_of_copy(copy):

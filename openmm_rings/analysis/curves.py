@@ -283,6 +283,38 @@ def buckling_density(rho, chi_a, rho_j=None):
     return float(rho[candidates[np.argmax(chi_a[candidates])]])
 
 
+PEAK_MARGIN = 0.05
+"""How far past a chi_a or B maximum (in ln rho, ~5 %) a branch must go on for the
+maximum to count as a buckling density: far enough to have seen the peak's far side."""
+
+
+def interior_peak(rho_peak, rho_end, margin=PEAK_MARGIN):
+    """A peak density (rho_b, the B maximum) if the branch went on past it, else NaN.
+
+    A maximum of chi_a or of B at or near a branch's last density is where the run
+    stopped, not a buckling density: a compression stopped short of buckling, or one
+    whose B still rises at its end, has no interior maximum to report.
+
+    Parameters
+    ----------
+    rho_peak : float
+        Density of the maximum (NaN passes through).
+    rho_end : float
+        The branch's last density.
+    margin : float, optional
+        The least ln(rho_end / rho_peak) for the peak to count (default
+        :data:`PEAK_MARGIN`).
+
+    Returns
+    -------
+    float
+        ``rho_peak`` where ln(rho_end / rho_peak) >= ``margin``, else NaN.
+    """
+    if not np.isfinite(rho_peak) or np.log(rho_end / rho_peak) < margin:
+        return float("nan")
+    return float(rho_peak)
+
+
 def hysteresis(rho_c, pressure_c, rho_d, pressure_d, rtol=1e-9):
     """Pressure difference dP = P_decompression - P_compression on shared densities.
 

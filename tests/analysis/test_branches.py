@@ -4,10 +4,12 @@ import numpy as np
 import pytest
 
 from openmm_rings.analysis import (
+    PEAK_MARGIN,
     branch_difference,
     buckling_density,
     bulk_modulus,
     hysteresis,
+    interior_peak,
     jamming_density,
     loop_area,
     unjamming_density,
@@ -105,6 +107,21 @@ def test_buckling_density_is_the_jammed_chi_a_peak(compression):
     assert buckling_density(rho, chi_a, rho_j=rho_j) == rho_b
     assert buckling_density(rho, chi_a) == rho[70]
     assert np.isnan(buckling_density(rho, chi_a, rho_j=float("nan")))
+
+
+def test_a_peak_counts_only_where_the_branch_goes_on_past_it(compression):
+    # A chi_a or B maximum at the branch's last density is where the run stopped.
+    rho = compression
+    end = rho[-1]
+    assert np.isnan(interior_peak(end, end))
+    assert np.isnan(interior_peak(end * np.exp(-0.9 * PEAK_MARGIN), end))
+    inside = end * np.exp(-1.1 * PEAK_MARGIN)
+    assert interior_peak(inside, end) == inside
+    assert np.isnan(interior_peak(float("nan"), end))
+    assert np.isnan(interior_peak(inside, end, margin=0.2))
+    # the peak of a B that still rises at the end of the branch is dropped
+    modulus = bulk_modulus(rho, (rho - rho[0]) ** 3)
+    assert np.isnan(interior_peak(rho[np.argmax(modulus)], end))
 
 
 def test_hysteresis_on_revisited_densities():

@@ -84,3 +84,25 @@ def test_a_lammps_crosscheck_csv_gives_the_rows_of_the_same_states(analysed, tmp
         assert float(lammps[key]) == pytest.approx(float(run[key]), rel=1e-9, nan_ok=True), key
     assert float(lammps["rho_J"]) == pytest.approx(float(branch["rho_J"]), rel=1e-12)
     assert float(lammps["wall_s"]) == len(leg) and int(lammps["iterations"]) == 7 * len(leg)
+
+
+def test_a_maximum_at_the_end_of_the_compression_is_no_buckling_density(tmp_path):
+    # P = x + 100 x^3, x = rho - rho_0 past jamming: B rises to the last step, so no B
+    # maximum; chi_a peaks inside.
+    rho = 0.1 * 1.002 ** np.arange(60)
+    excess = np.maximum(rho - rho[10], 0.0)
+    pressure = excess + 100 * excess**3
+    chi_a = np.exp(-0.5 * ((rho - rho[25]) / 0.001) ** 2)
+    table = tmp_path / "lammps.csv"
+    with open(table, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["rho", "P_lammps", "Z_lammps", "Z_2_lammps", "rattlers_lammps",
+                         "chi_a_lammps", "wall_s_lammps", "iterations_lammps"])
+        for k in range(len(rho)):
+            writer.writerow([repr(float(rho[k])), repr(float(pressure[k])), 3.0, 3.2, 2,
+                             repr(float(chi_a[k])), 1.0, 1])
+    out = tmp_path / "rows.csv"
+    assert runpy.run_path(str(SCRIPT))["main"]([str(table), "--out", str(out)]) == 0
+    (row,) = csv.DictReader(open(out))
+    assert np.isnan(float(row["rho_B_max"]))
+    assert float(row["rho_b"]) == pytest.approx(rho[25], rel=1e-12)
