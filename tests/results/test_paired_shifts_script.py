@@ -66,6 +66,32 @@ def test_each_column_gets_its_shifts_mean_sd_and_p_values(table, tmp_path):
     assert 2 / 32 < float(rows["rho_J"]["sign_flip_p"]) < 0.5
 
 
+def test_a_pair_without_the_number_is_left_out_of_that_column(tmp_path):
+    # seed 1 has no B maximum before its run's end (NaN): four pairs remain for rho_B_max
+    path = tmp_path / "first.csv"
+    before = [np.nan, 0.1125, 0.1121, 0.1094, 0.1162]
+    after = [0.1144, 0.1148, 0.1134, 0.1176, 0.1150]
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=["run", "rho_B_max"])
+        writer.writeheader()
+        for k in range(5):
+            writer.writerow({"run": f"seed {k + 1} (20 tau)", "rho_B_max": before[k]})
+            writer.writerow({"run": f"seed {k + 1}, 1 diameter", "rho_B_max": after[k]})
+    out = tmp_path / "shifts.csv"
+    runpy.run_path(str(SCRIPT))["main"]([str(path), "--pair", *pairs(), "--columns",
+                                         "rho_B_max", "--out", str(out)])
+    (row,) = csv.DictReader(open(out))
+    shifts = np.subtract(after, before)[1:]
+    assert int(row["n"]) == 4
+    assert row["shifts"].split(";")[0] == "nan"
+    assert float(row["mean_shift"]) == pytest.approx(shifts.mean())
+    assert float(row["sd_before"]) == pytest.approx(np.std(before[1:], ddof=1))
+    assert float(row["t_p"]) == pytest.approx(
+        2 * student.sf(abs(shifts.mean() / (shifts.std(ddof=1) / 2)), 3))
+    assert float(row["sign_flip_p"]) == pytest.approx(
+        runpy.run_path(str(SCRIPT))["sign_flip_p"](shifts))
+
+
 @pytest.mark.parametrize("option, value, message", [
     ("--pair", ["seed 1 (20 tau)=seed 9, 1 diameter"], "no run 'seed 9, 1 diameter'"),
     ("--pair", ["seed 1 (20 tau)"], "BEFORE=AFTER"),

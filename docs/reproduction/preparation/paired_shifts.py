@@ -7,7 +7,8 @@ AFTER - BEFORE, their mean, sample sd and standard error, the paired t-test p, t
 two-sided sign-flip p (every assignment of signs to the n shifts: the fraction of the
 2^n whose |mean| is at least the observed one; its smallest value is 2 / 2^n), and the
 mean shift in units of the sample sd of the BEFORE rows (the seed scatter of the first
-preparation)::
+preparation); a pair with a NaN in a column (no B maximum before the run's end) is left
+out of that column's statistics::
 
     A=docs/reproduction/preparation
     python $A/paired_shifts.py $A/equilibrated_M0.csv \\
@@ -32,13 +33,20 @@ def sign_flip_p(shifts):
 
 
 def shift_row(column, before, after):
-    """One output row: the shifts of ``column`` between paired values, shapes (n,)."""
+    """One output row: the shifts of ``column`` between paired values, shapes (n,).
+
+    A pair with a NaN on either side (a run without that number, e.g. no B maximum
+    before its end) is left out of the statistics; its shift is written as nan and
+    ``n`` counts the pairs kept.
+    """
     before, after = np.asarray(before, dtype=float), np.asarray(after, dtype=float)
-    shifts = after - before
+    every = after - before
+    kept = np.isfinite(every)
+    before, after, shifts = before[kept], after[kept], every[kept]
     n = len(shifts)
     sd = float(shifts.std(ddof=1)) if n > 1 else float("nan")
     scatter = float(before.std(ddof=1)) if n > 1 else float("nan")
-    return {"column": column, "n": n, "shifts": ";".join(f"{s:.6g}" for s in shifts),
+    return {"column": column, "n": n, "shifts": ";".join(f"{s:.6g}" for s in every),
             "mean_before": float(before.mean()), "mean_after": float(after.mean()),
             "mean_shift": float(shifts.mean()), "sd_shift": sd, "se_shift": sd / np.sqrt(n),
             "t_p": float(ttest_rel(after, before).pvalue) if n > 1 else float("nan"),
