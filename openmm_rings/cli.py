@@ -9,6 +9,7 @@ limit): the run directory's ``status.json`` then says ``failed`` with the reason
 
 import argparse
 import math
+import os
 import signal
 import sys
 from pathlib import Path
@@ -534,6 +535,11 @@ def main(argv=None):
     except ParameterError as err:
         print(f"openmm-rings: error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # the reader went away (``openmm-rings status DIR | head``): no traceback, and
+        # stdout to devnull so that the interpreter's final flush does not raise again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except Exception as err:  # a KeyboardInterrupt an extension wrapped (SWIG: SystemError)
         stop = interruption(err)
         if stop is None:

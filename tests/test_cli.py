@@ -1,5 +1,8 @@
 """The console entry point: the demo job and bad-input exit codes."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -61,3 +64,17 @@ def test_bad_input_exits_2_naming_the_field(capsys):
     assert "n_rings" in capsys.readouterr().err
     assert main(["demo", "--system", "X9"]) == 2
     assert "M0" in capsys.readouterr().err
+
+
+def test_a_reader_that_goes_away_ends_the_command_without_a_traceback():
+    # `openmm-rings status DIR | head`: the pipe closes while the command still prints
+    code = ("import sys, openmm_rings.cli as cli\n"
+            "cli._status = lambda args: [print('x' * 100) for _ in range(10**5)] and 0\n"
+            "sys.exit(cli.main(['status', '.']))\n")
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 1
+    assert "Traceback" not in err and "BrokenPipeError" not in err
