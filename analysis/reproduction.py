@@ -26,6 +26,13 @@ With ``--keep``, runs analyzed into --out before and not under RUNS stay in the 
 (from their copies there); a figure that needs such a run is not redrawn, and its line
 in ``commands.txt`` is kept. ``--only RUN ...`` analyzes just those runs of RUNS and keeps
 every other one the same way (re-analysing a few runs without redoing the rest).
+
+``--facts RUN ...`` (run directories, or folders of them) adds each run's facts alone to
+``facts.json`` as ``FOLDER/RUN``: size, seed, steps, unconverged steps, minimizer wall
+time, status and, for a prepared start, its ``equilibration.json`` (the centre travel
+reached, dynamics wall time). No tables are copied and no rows written: this is the
+index of the runs that the report's text and side tables use (equilibrated starts,
+minimizer comparisons, runs still going).
 """
 
 import argparse
@@ -41,7 +48,13 @@ from pathlib import Path
 import numpy as np
 
 from openmm_rings.analysis import held_jamming, interior_peak
-from openmm_rings.io.layout import FORK_FILE, OBSERVABLES_FILE, STATUS_FILE, TOPOLOGY_FILE
+from openmm_rings.io.layout import (
+    EQUILIBRATION_FILE,
+    FORK_FILE,
+    OBSERVABLES_FILE,
+    STATUS_FILE,
+    TOPOLOGY_FILE,
+)
 from openmm_rings.protocol.prepare import build_assembly, load_protocol
 from openmm_rings.results import TABLES as REGISTRY
 from openmm_rings.results import RunDirectory
@@ -361,6 +374,45 @@ def _facts_of_copy(copy):
     }
 
 
+def fact_runs(paths):
+    """Facts of run directories that give no table of their own.
+
+    Parameters
+    ----------
+    paths : list of Path
+        Run directories (holding ``observables.csv``), or folders of them.
+
+    Returns
+    -------
+    dict
+        ``"FOLDER/RUN"`` (a run's folder and its own name) -> its facts (as
+        :func:`analyze_run`'s), with ``"equilibration"``: the run's ``equilibration.json``
+        record where it has one.
+
+    Raises
+    ------
+    ValueError
+        If a path is neither a run directory nor a folder holding one.
+    """
+    facts = {}
+    for path in paths:
+        if (path / OBSERVABLES_FILE).is_file():
+            runs = [path]
+        elif path.is_dir():
+            runs = sorted(p for p in path.iterdir() if (p / OBSERVABLES_FILE).is_file())
+        else:
+            runs = []
+        if not runs:
+            raise ValueError(f"--facts: {path} is neither a run directory nor a folder of "
+                             f"run directories (none holds {OBSERVABLES_FILE})")
+        for run in runs:
+            fact = _facts_of_copy(run)
+            if (run / EQUILIBRATION_FILE).is_file():
+                fact["equilibration"] = json.loads((run / EQUILIBRATION_FILE).read_text())
+            facts[f"{Path(os.path.abspath(run)).parent.name}/{run.name}"] = fact
+    return facts
+
+
 def _size(fact):
     return f"{fact['n_rings']} rings, {fact['monomers']} monomers"
 
@@ -631,11 +683,18 @@ def main(argv=None):
     p.add_argument("--seeds", nargs="+", type=Path, default=[], metavar="SWEEP",
                    help="sweep directories (or folders of their copies under --out) whose "
                         "runs each add a Z_J row with their size and seed")
+    p.add_argument("--facts", nargs="+", type=Path, default=[], metavar="RUN",
+                   help="run directories, or folders of them, whose facts alone (no tables, "
+                        "no rows) join facts.json as FOLDER/RUN")
     p.add_argument("--only", nargs="+", metavar="RUN",
                    help="analyze only these runs of RUNS and keep every other one from its "
                         "copy in --out, as --keep does (a figure that needs a kept run is "
                         "left as it was)")
     args = p.parse_args(argv)
+    try:
+        indexed = fact_runs(args.facts)
+    except ValueError as error:
+        p.error(str(error))
     held = sorted(path for path in args.runs.iterdir() if (path / OBSERVABLES_FILE).is_file())
     present = {path.name for path in held}
     if args.only:
@@ -662,6 +721,7 @@ def main(argv=None):
     seed_facts, seeds = seed_runs(args.seeds, args.out, not args.skip_analysis)
     facts.update(seed_facts)
     write_numbers(found, facts, args.out, memory_rows(tables), seeds)
+    facts.update(indexed)
     (args.out / "facts.json").write_text(json.dumps(facts, indent=1, default=str))
     if not args.skip_analysis:
         commands = _old_commands(args.out) if kept else {}

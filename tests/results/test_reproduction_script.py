@@ -361,3 +361,37 @@ def test_a_seed_run_with_a_jamming_frame_gives_its_rattler_fraction(tmp_path):
     assert fraction >= int(first["contacts_histogram"].split(";")[0]) / n_rings > 0
     assert ours["Z_J, first compression"] == pytest.approx(
         ours["Z_J without rattlers, first compression"] * (1 - fraction), rel=1e-12)
+
+
+def test_facts_index_runs_without_tables_or_rows(report, cyclic_run, synthetic, tmp_path,
+                                                  monkeypatch, capsys):
+    """--facts RUN: a run directory and a folder of them join facts.json (with a prepared
+    start's equilibration record) and change neither numbers.csv nor the copies."""
+    out = tmp_path / "report"
+    shutil.copytree(report, out)
+    numbers = (out / "numbers.csv").read_text()
+    prepared = tmp_path / "live" / "equilibrated_M0"
+    shutil.copytree(cyclic_run, prepared)
+    record = {"center_travel": 1.0, "center_rms": 31.2, "reached": True, "wall_s": 12.0}
+    (prepared / "equilibration.json").write_text(json.dumps(record))
+    sweep = runs_folder(tmp_path / "sweep", cyclic_run, "seed-2", "seed-3")
+    (tmp_path / "none").mkdir()
+    run_script(monkeypatch, tmp_path / "none", "--out", out, "--keep", "--skip-analysis",
+               "--facts", prepared, sweep)
+    facts = json.loads((out / "facts.json").read_text())
+    assert sorted(facts) == ["fig2_cycles_M0", "live/equilibrated_M0", "sweep/seed-2",
+                             "sweep/seed-3"]
+    assert facts["live/equilibrated_M0"]["equilibration"] == record
+    assert "equilibration" not in facts["sweep/seed-2"]
+    assert facts["sweep/seed-3"]["n_rings"] == synthetic.N_RINGS
+    assert facts["sweep/seed-3"]["monomers"] == synthetic.N_MONOMERS
+    assert (out / "numbers.csv").read_text() == numbers
+    assert not (out / "sweep").exists() and not (out / "live").exists()
+    # a path that holds no run is named in the error, before anything is written
+    (out / "facts.json").unlink()
+    with pytest.raises(SystemExit) as stop:
+        run_script(monkeypatch, tmp_path / "none", "--out", out, "--keep", "--skip-analysis",
+                   "--facts", tmp_path / "none")
+    assert stop.value.code == 2
+    assert f"--facts: {tmp_path / 'none'} is neither a run directory" in capsys.readouterr().err
+    assert not (out / "facts.json").exists()
