@@ -38,7 +38,7 @@ from openmm_rings.analysis import (
     jamming_density,
     z_at_jamming,
 )
-from openmm_rings.io import read_observables
+from openmm_rings.io import atomic_write_csv, read_observables
 
 
 def row(run, label, densities):
@@ -126,10 +126,7 @@ def main(argv=None):
                                                                        strict=True)),
                        strict=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    atomic_write_csv(args.out, rows)
     for r in rows:
         print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
                         for k, v in r.items()))

@@ -24,7 +24,6 @@ least squares) and its prediction at m = 100 and 1000 rings are printed and writ
 """
 
 import argparse
-import csv
 import json
 import sys
 from pathlib import Path
@@ -38,6 +37,7 @@ from openmm_rings.analysis import (
     region_pressure,
     ring_centers,
 )
+from openmm_rings.io import atomic_write_csv
 from openmm_rings.results.rundir import RunDirectory
 
 COLUMNS = ("cells", "regions", "rings_per_region", "rms_dP", "median_abs_dP", "samples")
@@ -126,10 +126,7 @@ def main(argv=None):
              "rms_dP": float(np.sqrt(np.mean(d**2))), "median_abs_dP": float(np.median(np.abs(d))),
              "samples": int(d.size)} for k, (d, m) in sorted(changes.items())]
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with args.out.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
+    atomic_write_csv(args.out, rows, fieldnames=COLUMNS)
     exponent, prefactor = scaling(rows)
     summary = {"run": str(args.run), "cycles": args.cycles, "frame_pairs": len(pairs),
                "densities": sorted({rho for _, _, rho in pairs}),

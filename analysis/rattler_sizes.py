@@ -32,6 +32,7 @@ import numpy as np
 from scipy.stats import mannwhitneyu, rankdata
 
 from openmm_rings.analysis import load_bearing, ring_contacts
+from openmm_rings.io import atomic_write_csv
 from openmm_rings.results.rundir import RunDirectory
 
 
@@ -116,10 +117,7 @@ def main(argv=None):
         rows.append(summary(f"{group} (pooled over {len(mine)} runs)", args.by,
                             *(np.concatenate(parts) for parts in zip(*mine, strict=True))))
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out, "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    atomic_write_csv(args.out, rows)
     for row in rows:
         print(f"{row['run']}: {row['rattlers']} of {row['rings']} rattlers, median {args.by} "
               f"{row['median_rattlers']:g} against {row['median_load_bearing']:g} "

@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from openmm_rings.analysis import held_jamming, interior_peak
+from openmm_rings.io import atomic_write_csv
 from openmm_rings.io.layout import (
     EQUILIBRATION_FILE,
     FORK_FILE,
@@ -550,10 +551,7 @@ def write_numbers(found, facts, out, memory=(), seeds=()):
             "seed": fact.get("seed", ""),
         })
     rows += seeds
-    with open(out / "numbers.csv", "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    atomic_write_csv(out / "numbers.csv", rows)
     lines = ["| quantity | system | paper (N = 1000 rings) | ours | run | size, seed |",
              "|---|---|---|---|---|---|"]
     for r in rows:
@@ -567,10 +565,7 @@ def write_numbers(found, facts, out, memory=(), seeds=()):
                      f"{fact['steps']} | {fact['unconverged']} | {fact['wall_s'] / 3600:.2f} |")
     sizes = size_rows(rows)
     if sizes:
-        with open(out / "sizes.csv", "w", newline="") as handle:
-            writer = csv.DictWriter(handle, fieldnames=list(sizes[0]))
-            writer.writeheader()
-            writer.writerows(sizes)
+        atomic_write_csv(out / "sizes.csv", sizes)
         lines += _size_lines(sizes)
         largest = max(r["rings"] for r in sizes)
         lines += ["", f"Seeds at {largest} rings (the values behind that column).", "",

@@ -38,6 +38,8 @@ import sys
 import time
 from pathlib import Path
 
+from openmm_rings.io import atomic_write_csv
+
 HERE = Path(__file__).parent
 COLUMNS = ("step", "rho", "L", "P_run", "P_lammps", "E_run", "E_lammps", "Z_run",
            "Z_lammps", "rattlers_lammps", "Z_2_lammps", "mean_a_lammps", "chi_a_lammps",
@@ -152,12 +154,7 @@ def _write(out_csv, rows, run):
     """The CSV of ``rows`` with the run's columns, replaced in one rename."""
     add_run_columns(rows, run)
     out_csv.parent.mkdir(parents=True, exist_ok=True)
-    partial = out_csv.with_suffix(".tmp.csv")
-    with open(partial, "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
-    partial.replace(out_csv)
+    atomic_write_csv(out_csv, rows, fieldnames=COLUMNS)
 
 
 def add_run_columns(rows, run):

@@ -7,7 +7,8 @@
 - ``topology.psf``: :func:`write_topology`, :func:`load_topology` (PSF EXT, mdtraj);
 - ``observables.csv``: :class:`ObservablesWriter`, :func:`read_observables`;
 - ``checkpoint.npz``: :func:`save_checkpoint`, :func:`load_checkpoint` (float64,
-  atomic); :func:`atomic_write_text` for the resolved protocol.
+  atomic); :func:`atomic_write_text` for the resolved protocol, :func:`atomic_write_csv` for
+  the report scripts' tables.
 
 :mod:`.layout` names the files; :func:`run_lock` keeps a second process out of a run;
 :mod:`.rundir` is the one reader of a whole run directory (protocol, status, rows and
@@ -17,7 +18,7 @@ Every writer that a resumed run reopens can be cut back to what a checkpoint cou
 :meth:`TrajectoryWriter.resume`, :meth:`GsdWriter.resume` and :meth:`ObservablesWriter.resume`.
 """
 
-from openmm_rings.io.atomic import atomic_write_text
+from openmm_rings.io.atomic import atomic_write_csv, atomic_write_text
 from openmm_rings.io.checkpoint import load_checkpoint, save_checkpoint
 from openmm_rings.io.frames import FrameWriters
 from openmm_rings.io.gsd import GsdWriter, read_gsd_frames
@@ -33,6 +34,7 @@ __all__ = [
     "ObservablesWriter",
     "RunLocked",
     "TrajectoryWriter",
+    "atomic_write_csv",
     "atomic_write_text",
     "is_locked",
     "load_checkpoint",

@@ -10,6 +10,8 @@ that of OpenMM's ``openmm/app/internal/safesave.py``. POSIX semantics are assume
 """
 
 import contextlib
+import csv
+import io
 import os
 import secrets
 from pathlib import Path
@@ -97,3 +99,36 @@ def atomic_write_text(path, text, encoding="utf-8"):
     """
     with replacing(path) as temporary, open(temporary, "w", encoding=encoding) as handle:
         handle.write(text)
+
+
+def atomic_write_csv(path, rows, fieldnames=None, restval=""):
+    """Write rows (dicts) to a CSV file atomically, a header row first (csv's default
+    dialect: the tables of the report scripts).
+
+    Parameters
+    ----------
+    path : path-like
+        The file to create or replace.
+    rows : list of dict
+        One dict per row.
+    fieldnames : list of str, optional
+        The columns, in order; the first row's keys by default.
+    restval : str
+        Written for a column that a row lacks.
+
+    Raises
+    ------
+    ValueError
+        If there are neither rows nor ``fieldnames`` (no header to write).
+    """
+    if fieldnames is None:
+        if not rows:
+            raise ValueError(f"{path}: no rows and no fieldnames: nothing to write")
+        fieldnames = list(rows[0])
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=fieldnames, restval=restval)
+    writer.writeheader()
+    writer.writerows(rows)
+    with replacing(path) as temporary, open(temporary, "w", newline="",
+                                             encoding="utf-8") as handle:
+        handle.write(buffer.getvalue())

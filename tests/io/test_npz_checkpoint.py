@@ -6,7 +6,13 @@ import zipfile
 import numpy as np
 import pytest
 
-from openmm_rings.io import atomic, atomic_write_text, load_checkpoint, save_checkpoint
+from openmm_rings.io import (
+    atomic,
+    atomic_write_csv,
+    atomic_write_text,
+    load_checkpoint,
+    save_checkpoint,
+)
 from openmm_rings.io.checkpoint import METADATA_KEY
 
 
@@ -127,3 +133,18 @@ def test_atomic_write_text(tmp_path, monkeypatch):
         atomic_write_text(path, "legs: [broken]\n")
     assert path.read_text() == "legs: [compress]\n"
     assert [p.name for p in tmp_path.iterdir()] == ["protocol.resolved.yaml"]
+
+
+def test_atomic_write_csv(tmp_path, monkeypatch):
+    path = tmp_path / "table.csv"
+    atomic_write_csv(path, [{"run": "a", "rho": 0.1}, {"run": "b", "rho": 0.2}])
+    assert path.read_bytes() == b"run,rho\r\na,0.1\r\nb,0.2\r\n"  # csv's default dialect
+    atomic_write_csv(path, [{"run": "c"}], fieldnames=["run", "rho"])
+    assert path.read_bytes() == b"run,rho\r\nc,\r\n"
+    with pytest.raises(ValueError, match="no rows and no fieldnames"):
+        atomic_write_csv(path, [])
+    monkeypatch.setattr(atomic.os, "replace", lambda source, target: 1 / 0)
+    with pytest.raises(ZeroDivisionError):
+        atomic_write_csv(path, [{"run": "d"}])
+    assert path.read_bytes() == b"run,rho\r\nc,\r\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["table.csv"]

@@ -30,8 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-COLUMNS = ("step", "rho", "iterations", "newton_solves", "wall_s", "converged", "Z", "P",
-           "E")
+from openmm_rings.io import atomic_write_csv
 
 
 def read_steps(path):
@@ -136,10 +135,7 @@ def main(argv=None):
     if not rows:
         p.error("--pair: the runs share no step")
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out, "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    atomic_write_csv(args.out, rows)
     if args.figure:
         draw(rows, args.figure)
     for system in dict.fromkeys(r["system"] for r in rows):

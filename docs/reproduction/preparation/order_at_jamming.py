@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import rankdata, spearmanr
 
+from openmm_rings.io import atomic_write_csv
 from openmm_rings.results.rundir import RunDirectory
 from openmm_rings.results.structure import FrameStructures
 
@@ -215,10 +216,7 @@ def main(argv=None):
              for entry, label, group, retake in zip(args.runs, args.labels, args.groups,
                                                     below, strict=True)]
     fields = list(dict.fromkeys(k for r in rows for k in r))
-    with open(args.out, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=fields, restval="")
-        writer.writeheader()
-        writer.writerows(rows)
+    atomic_write_csv(args.out, rows, fieldnames=fields)
     for r in rows:
         print(f"{r['group']} {r['run']}: rho_J {r['rho_J']:.4f} Z_J {r['Z_J']:.2f} "
               f"({r['Z_J_no_rattlers']:.2f}) N_def {r['N_def_start']:g} / "

@@ -13,7 +13,6 @@ placed start (before any dynamics)::
 """
 
 import argparse
-import csv
 import io
 import json
 import subprocess
@@ -23,6 +22,7 @@ import numpy as np
 
 from openmm_rings.analysis.voronoi import GridVoronoi
 from openmm_rings.dynamics import center_rms, ring_diameter
+from openmm_rings.io import atomic_write_csv
 from openmm_rings.io.rundir import read_protocol
 from openmm_rings.protocol.prepare import build_assembly
 from openmm_rings.results.structure import default_grid
@@ -73,10 +73,7 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     table = [row for run in args.runs for row in rows(run)]
-    with open(args.out, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(table[0]))
-        writer.writeheader()
-        writer.writerows(table)
+    atomic_write_csv(args.out, table)
     for row in table:
         print(f"{row['run']}: {row['tau']:g} tau, travel {row['travel']:.3f}, "
               f"{row['defects']} defects")

@@ -24,6 +24,8 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import ttest_rel
 
+from openmm_rings.io import atomic_write_csv
+
 
 def sign_flip_p(shifts):
     """Exact two-sided sign-flip p of the mean of paired shifts, shape (n,), n <= 20."""
@@ -74,10 +76,7 @@ def main(argv=None):
             parser.error(f"--columns: no column {column!r} in {args.table}")
     out = [shift_row(c, [float(rows[b][c]) for b, _ in pairs],
                      [float(rows[a][c]) for _, a in pairs]) for c in args.columns]
-    with open(args.out, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(out[0]))
-        writer.writeheader()
-        writer.writerows(out)
+    atomic_write_csv(args.out, out)
     for r in out:
         print(f"{r['column']}: shifts {r['shifts']}; mean {r['mean_shift']:+.4g} +- "
               f"{r['se_shift']:.2g} (se), {r['shift_in_sd_before']:+.2f} sd of the first "
