@@ -8,7 +8,8 @@ P_J: a compression can jam, unjam and jam again), Z there and Z at P = 1e-3
 (:func:`openmm_rings.analysis.value_at_pressure`), rho_b from the chi_a rule and the B
 maximum (each NaN where the compression stops within
 :data:`openmm_rings.analysis.PEAK_MARGIN` of it: a maximum at the run's end is where it
-stopped, not a buckling density), the number of steps and the minimizer's wall time; P
+stopped, not a buckling density), the number of steps, the minimizer's wall time, its
+Newton solves and its first-order (FIRE) iterations; P
 interpolated at common densities (``--densities``, linear in ln rho between the steps;
 NaN outside the steps run); a figure of P(rho) (``--figure``) and one of Z against P on
 the jammed steps (``--z-figure``), where the jamming steps' Z_J sit on each run's Z(P) curve.
@@ -58,7 +59,8 @@ def row(run, label, densities):
            "rho_b": interior_peak(float(branches[0]["rho_b"]), rho[-1]),
            "rho_B_max": interior_peak(float(branches[0]["rho_B_max"]), rho[-1]),
            "wall_s": float(np.sum(obs["wall_s"][first])),
-           "solves": int(np.sum(obs["newton_solves"][first])), "iterations": 0}
+           "solves": int(np.sum(obs["newton_solves"][first])),
+           "iterations": int(np.sum(obs["iterations"][first]))}
     return _with_pressures(out, rho, pressure, obs["Z"][first], densities)
 
 

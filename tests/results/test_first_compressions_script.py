@@ -2,6 +2,7 @@
 
 import csv
 import runpy
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -106,3 +107,24 @@ def test_a_maximum_at_the_end_of_the_compression_is_no_buckling_density(tmp_path
     (row,) = csv.DictReader(open(out))
     assert np.isnan(float(row["rho_B_max"]))
     assert float(row["rho_b"]) == pytest.approx(rho[25], rel=1e-12)
+
+
+def test_a_run_row_counts_its_solves_and_its_fire_iterations(analysed, tmp_path):
+    # the same run as if FIRE had taken 3 iterations a step (its own run took none)
+    run = tmp_path / "fire"
+    shutil.copytree(analysed, run)
+    with open(analysed / "observables.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    for r in rows:
+        r["iterations"] = 3
+    with open(run / "observables.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    out = tmp_path / "rows.csv"
+    script = runpy.run_path(str(SCRIPT))
+    assert script["main"]([str(analysed), str(run), "--out", str(out)]) == 0
+    own, fire = csv.DictReader(open(out))
+    leg = [r for r in rows if r["leg"] == "0"]
+    assert int(own["iterations"]) == 0 and int(fire["iterations"]) == 3 * len(leg)
+    assert int(fire["solves"]) == sum(int(r["newton_solves"]) for r in leg) > 0
