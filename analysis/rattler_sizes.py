@@ -18,7 +18,7 @@ the other rings' (rings of different runs are not compared)::
     L=docs/reproduction/live; A=docs/reproduction
     python analysis/rattler_sizes.py $L/seeds_100/seed-{1,2,3,4,5}_system-P30 \\
         --tables $A/seeds_100/seed-{1,2,3,4,5}_system-P30 --groups P30 P30 P30 P30 P30 \\
-        --out $A/seeds_100/rattler_sizes.csv
+        --out $A/seeds_100/rattlers_P30_size.csv
 
 An entry's tables are ``RUN/analysis`` unless ``--tables`` names one folder per run. A
 run whose first jamming kept no frame is an error naming it.

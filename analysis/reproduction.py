@@ -297,7 +297,7 @@ def seed_runs(folders, out, analyze_runs=True):
     facts, rows, given = {}, [], set()
     for folder in folders:
         mine = set()
-        runs = sorted(p for p in folder.iterdir() if (p / OBSERVABLES_FILE).is_file())
+        runs = _run_dirs(folder)
         for path in runs:
             name, copy = f"{folder.name}/{path.name}", out / folder.name / path.name
             if analyze_runs and (path / TOPOLOGY_FILE).is_file():  # a run, not a copy
@@ -399,10 +399,8 @@ def fact_runs(paths):
     for path in paths:
         if (path / OBSERVABLES_FILE).is_file():
             runs = [path]
-        elif path.is_dir():
-            runs = sorted(p for p in path.iterdir() if (p / OBSERVABLES_FILE).is_file())
         else:
-            runs = []
+            runs = _run_dirs(path) if path.is_dir() else []
         if not runs:
             raise ValueError(f"--facts: {path} is neither a run directory nor a folder of "
                              f"run directories (none holds {OBSERVABLES_FILE})")
@@ -412,6 +410,11 @@ def fact_runs(paths):
                 fact["equilibration"] = json.loads((run / EQUILIBRATION_FILE).read_text())
             facts[f"{Path(os.path.abspath(run)).parent.name}/{run.name}"] = fact
     return facts
+
+
+def _run_dirs(folder):
+    """The run directories (holding ``observables.csv``) in the directory ``folder``, sorted."""
+    return sorted(p for p in folder.iterdir() if (p / OBSERVABLES_FILE).is_file())
 
 
 def _size(fact):
@@ -690,7 +693,7 @@ def main(argv=None):
         indexed = fact_runs(args.facts)
     except ValueError as error:
         p.error(str(error))
-    held = sorted(path for path in args.runs.iterdir() if (path / OBSERVABLES_FILE).is_file())
+    held = _run_dirs(args.runs)
     present = {path.name for path in held}
     if args.only:
         unknown = sorted(set(args.only) - present)
