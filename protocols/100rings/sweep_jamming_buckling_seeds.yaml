@@ -15,7 +15,7 @@
 #
 #   openmm-rings sweep protocols/100rings/sweep_jamming_buckling_seeds.yaml --out /work/runs/seeds_100 \
 #       --from /work/runs/jamming_100
-#   openmm-rings analyze /work/runs/seeds_100     # analysis/aggregate.csv; per run: jamming.csv
+#   openmm-rings analyze /work/runs/seeds_100     # analysis/aggregate.csv only; a run's jamming.csv: analyze RUN
 name: jamming_buckling_seeds_100rings
 base:
   name: jamming_seeds_100rings

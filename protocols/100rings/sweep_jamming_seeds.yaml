@@ -11,7 +11,7 @@
 # it on a cluster (cluster: {kind: slurm, ...}).
 #
 #   openmm-rings sweep protocols/100rings/sweep_jamming_seeds.yaml --out /work/runs/jamming_100
-#   openmm-rings analyze /work/runs/jamming_100      # analysis/aggregate.csv; per run: jamming.csv
+#   openmm-rings analyze /work/runs/jamming_100      # analysis/aggregate.csv only; a run's jamming.csv: analyze RUN
 name: jamming_seeds_100rings
 base:
   name: jamming_seeds_100rings

@@ -74,3 +74,18 @@ def test_a_run_without_a_jamming_frame_is_named(tmp_path):
     with pytest.raises(SystemExit) as stop:
         main([str(RUN), "--groups", "P30", "P30", "--out", str(tmp_path / "x.csv")])
     assert stop.value.code == 2
+
+
+def test_the_committed_25_ring_table_regenerates_from_its_runs(tmp_path):
+    runs = ROOT / "docs" / "reproduction" / "rattlers_25"
+    committed = runs / "rattlers_P30_size.csv"
+    out = tmp_path / "rattlers.csv"
+    runpy.run_path(str(SCRIPT))["main"]([
+        str(runs / "step-minimizer-polish-auto"), str(runs / "step-minimizer-polish-none"),
+        "--labels", "default", "FIRE", "--out", str(out)])
+    assert out.read_text() == committed.read_text()
+    rows = {r["run"]: r for r in csv.DictReader(open(committed))}
+    # the report's list: five small rings under the default step, and one more under FIRE
+    assert rows["default"]["rattler_values"] == "51;57;63;76;97"
+    assert set(rows["default"]["rattler_values"].split(";")) < set(
+        rows["FIRE"]["rattler_values"].split(";"))
