@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from openmm_rings.cli import main as cli
-from openmm_rings.io import read_observables
+from openmm_rings.io import atomic_write_csv, read_observables
 
 SCRIPT = Path(__file__).resolve().parents[2] / "analysis" / "first_compressions.py"
 
@@ -117,10 +117,7 @@ def test_a_run_row_counts_its_solves_and_its_fire_iterations(analysed, tmp_path)
         rows = list(csv.DictReader(handle))
     for r in rows:
         r["iterations"] = 3
-    with open(run / "observables.csv", "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    atomic_write_csv(run / "observables.csv", rows)
     out = tmp_path / "rows.csv"
     script = runpy.run_path(str(SCRIPT))
     assert script["main"]([str(analysed), str(run), "--out", str(out)]) == 0
