@@ -13,7 +13,7 @@
 # the transient (cycle 6: 9e-4, while the defects still annealed); with 4 the stopping
 # cycle (12-13) is the same for any tolerance from 1.5e-3 to 5e-3.
 # Preparation: 20 tau of Langevin dynamics, as the reduced protocols; the ring centres
-# then move ~0.1 diameter (equilibration.json). One diameter takes ~1e4 tau at this
+# then move ~0.03 diameter (equilibration.json). One diameter takes ~1e4 tau at this
 # packing (measured at 25 rings: 0.43 diameters after 2,100 tau, subdiffusive), hours on
 # 2 cores at 100 rings; on a GPU set initial.center_travel: 1.0.
 # Cost on 2 CPU cores (trust-region step): ~5-40 s per jammed step, minutes per touching

@@ -1,7 +1,7 @@
 # Issue 18, item 1 applied: the first compression of the 100-ring M0 seed-1 start of
 # sweep_jamming_buckling_seeds.yaml (same placement, step and output), prepared by 2-D
 # Langevin dynamics at T = 1 until the ring centres have moved one ring diameter (rms,
-# drift removed; ~31 sigma) instead of the reduced 20 tau (~0.1 diameter). Friction 0.1
+# drift removed; ~31 sigma) instead of the reduced 20 tau (~0.03 diameter). Friction 0.1
 # (the states sampled do not depend on it, the time to decorrelate does), dt 0.01 (BAOAB:
 # mean energies per monomer within the 1.3 % by which two dt-0.005 runs of the 25-ring
 # start differ, E_fene -0.02 %; docs/reproduction.md "Preparation"), checked every 50 tau.
