@@ -57,11 +57,28 @@ def test_the_steps_both_runs_took_side_by_side(tmp_path, capsys):
 
 
 def test_runs_on_other_boxes_are_refused(tmp_path, capsys):
-    fire = write_run(tmp_path / "fire", [(1, 0, 0.081, 5.0, 1.0, True, 10, 0, 1.0)])
-    other = write_run(tmp_path / "other", [(1, 0, 0.0811, 5.0, 1.0, True, 0, 4, 1.0)])
+    fire = write_run(tmp_path / "fire", [(1, 0, 0.081, 5.0, 1.0, True, 10, 0, 1.0),
+                                         (2, 0, 0.082, 5.0, 1.0, True, 10, 0, 1.0)])
+    other = write_run(tmp_path / "other", [(1, 0, 0.0811, 5.0, 1.0, True, 0, 4, 1.0),
+                                           (2, 0, 0.082, 5.0, 1.0, True, 0, 4, 1.0)])
     main = runpy.run_path(str(SCRIPT))["main"]
     with pytest.raises(SystemExit) as stop:
         main(["--pair", "K30", str(fire), str(other), "--out", str(tmp_path / "x.csv")])
     assert stop.value.code == 2
     assert "K30: step 1 is at rho 0.081 in one run and 0.0811" in capsys.readouterr().err
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_a_last_step_capped_at_the_end_density_is_left_out(tmp_path, capsys):
+    fire = write_run(tmp_path / "fire", [
+        (1, 0, 0.081, 5.0, 1.0, True, 10, 0, 1.0),
+        (2, 0, 0.0815, 5.0, 1.0, True, 10, 0, 1.0)])     # capped at its end density
+    default = write_run(tmp_path / "default", [
+        (1, 0, 0.081, 5.0, 1.0, True, 0, 4, 1.0),
+        (2, 0, 0.082, 5.0, 1.0, True, 0, 4, 1.0),
+        (3, 0, 0.083, 5.0, 1.0, True, 0, 4, 1.0)])
+    out = tmp_path / "cost.csv"
+    main = runpy.run_path(str(SCRIPT))["main"]
+    main(["--pair", "K30", str(fire), str(default), "--out", str(out)])
+    assert [int(r["step"]) for r in csv.DictReader(open(out))] == [1]
+    assert "K30: step 2 left out, the last of one run" in capsys.readouterr().out

@@ -9,8 +9,9 @@ energy difference per monomer, FIRE iterations per Newton solve (a ratio that no
 machine load enters) and the wall-time ratio. Below jamming both states sit
 at the force tolerance and differ only in which marginal contacts touch (Z), so the
 table shows how the cost of FIRE alone grows toward jamming, not a difference in the
-packing. A step whose density differs between the two runs is an error: the runs
-would not be on the same boxes::
+packing. A step whose density differs between the two runs is an error (the runs would
+not be on the same boxes), except on the last step of either run, which a protocol caps
+at its end density: that step is left out, and the output says so::
 
     L=docs/reproduction/live
     python docs/reproduction/minimizer/step_cost.py \\
@@ -52,16 +53,29 @@ def step_rows(system, fire, default, monomers):
     monomers : int
         Monomers in the system (for the energy difference per monomer).
 
+    Returns
+    -------
+    rows : list of dict
+        One row per step on the same box in both runs.
+    capped : list of int
+        Steps left out because they are the last step of one run (capped at its
+        protocol's end density) and lie on another box in the other.
+
     Raises
     ------
     ValueError
-        If a step's density differs between the runs (relative 1e-9).
+        If a step other than either run's last differs in density between the runs
+        (relative 1e-9).
     """
-    rows = []
+    rows, capped = [], []
+    last = {max(fire), max(default)}
     for step in sorted(set(fire) & set(default)):
         a, b = fire[step], default[step]
         rho_a, rho_b = float(a["rho"]), float(b["rho"])
         if abs(rho_a - rho_b) > 1e-9 * rho_b:
+            if step in last:
+                capped.append(step)
+                continue
             raise ValueError(f"{system}: step {step} is at rho {rho_a} in one run and "
                              f"{rho_b} in the other: not the same boxes")
         wall_a, wall_b = float(a["wall_s"]), float(b["wall_s"])
@@ -78,7 +92,7 @@ def step_rows(system, fire, default, monomers):
             "iterations_per_solve": int(a["iterations"]) / max(int(b["newton_solves"]), 1),
             "wall_ratio": wall_a / wall_b if wall_b > 0 else float("nan"),
         })
-    return rows
+    return rows, capped
 
 
 def monomers_of(path):
@@ -126,12 +140,16 @@ def main(argv=None):
     p.add_argument("--out", type=Path, required=True, help="CSV to write")
     p.add_argument("--figure", type=Path, help="PNG to write")
     args = p.parse_args(argv)
-    rows = []
+    rows, notes = [], []
     for system, fire, default in args.pair:
         try:
-            rows += step_rows(system, read_steps(fire), read_steps(default), monomers_of(fire))
+            mine, capped = step_rows(system, read_steps(fire), read_steps(default),
+                                     monomers_of(fire))
         except ValueError as error:
             p.error(str(error))
+        rows += mine
+        notes += [f"{system}: step {step} left out, the last of one run and on another "
+                  "box in the other (a protocol's end density)" for step in capped]
     if not rows:
         p.error("--pair: the runs share no step")
     args.out.parent.mkdir(parents=True, exist_ok=True)
@@ -148,6 +166,8 @@ def main(argv=None):
               f"({sum(not r['fire_converged'] for r in mine)} unconverged) in {fire:.0f} s "
               f"against {sum(r['default_solves'] for r in mine)} solves in {default:.0f} s "
               f"({fire / default:.0f}x); same Z on {same_z} of {len(mine)} steps")
+    for note in notes:
+        print(note)
 
 
 if __name__ == "__main__":
