@@ -4,7 +4,6 @@ import csv
 import runpy
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 SCRIPT = (Path(__file__).resolve().parents[2] / "docs" / "reproduction" / "minimizer"
@@ -13,9 +12,9 @@ HEADER = ["step", "leg", "rho", "P", "E", "Z", "converged", "iterations", "newto
           "wall_s"]
 
 
-def write_run(path, steps, sizes=(10, 10, 12)):
+def write_run(path, steps):
     """A run directory with an observables row per ``(step, leg, rho, E, Z, converged,
-    iterations, solves, wall)`` and a checkpoint holding the ring sizes."""
+    iterations, solves, wall)``; E is per monomer, as ``observables.csv`` records it."""
     path.mkdir()
     with open(path / "observables.csv", "w", newline="") as handle:
         writer = csv.writer(handle)
@@ -23,7 +22,6 @@ def write_run(path, steps, sizes=(10, 10, 12)):
         for step, leg, rho, energy, z, converged, iterations, solves, wall in steps:
             writer.writerow([step, leg, rho, 1e-9, energy, z, converged, iterations, solves,
                              wall])
-    np.savez(path / "checkpoint.npz", ring_sizes=np.array(sizes))
     return path
 
 
@@ -47,7 +45,7 @@ def test_the_steps_both_runs_took_side_by_side(tmp_path, capsys):
     assert int(one["fire_iterations"]) == 2000 and int(one["default_solves"]) == 4
     assert float(one["iterations_per_solve"]) == 500.0 and float(one["wall_ratio"]) == 20.0
     assert float(one["fire_ms_per_iteration"]) == pytest.approx(20.0)
-    assert float(one["dE_per_monomer"]) == pytest.approx(0.64 / 32)
+    assert float(one["dE_per_monomer"]) == pytest.approx(0.64)     # not divided again
     assert two["fire_converged"] == "False" and two["default_converged"] == "True"
     assert float(two["fire_Z"]) - float(two["default_Z"]) == 0.5
     printed = capsys.readouterr().out
@@ -82,3 +80,18 @@ def test_a_last_step_capped_at_the_end_density_is_left_out(tmp_path, capsys):
     main(["--pair", "K30", str(fire), str(default), "--out", str(out)])
     assert [int(r["step"]) for r in csv.DictReader(open(out))] == [1]
     assert "K30: step 2 left out, the last of one run" in capsys.readouterr().out
+
+
+def test_a_last_step_past_the_other_runs_box_is_refused(tmp_path, capsys):
+    fire = write_run(tmp_path / "fire", [
+        (1, 0, 0.081, 5.0, 1.0, True, 10, 0, 1.0),
+        (2, 0, 0.0825, 5.0, 1.0, True, 10, 0, 1.0)])     # denser than the other: no cap
+    default = write_run(tmp_path / "default", [
+        (1, 0, 0.081, 5.0, 1.0, True, 0, 4, 1.0),
+        (2, 0, 0.082, 5.0, 1.0, True, 0, 4, 1.0),
+        (3, 0, 0.083, 5.0, 1.0, True, 0, 4, 1.0)])
+    main = runpy.run_path(str(SCRIPT))["main"]
+    with pytest.raises(SystemExit) as stop:
+        main(["--pair", "P30", str(fire), str(default), "--out", str(tmp_path / "x.csv")])
+    assert stop.value.code == 2
+    assert "P30: step 2 is at rho 0.0825 in one run and 0.082" in capsys.readouterr().err

@@ -10,13 +10,15 @@ machine load enters) and the wall-time ratio. Below jamming both states sit
 at the force tolerance and differ only in which marginal contacts touch (Z), so the
 table shows how the cost of FIRE alone grows toward jamming, not a difference in the
 packing. A step whose density differs between the two runs is an error (the runs would
-not be on the same boxes), except on the last step of either run, which a protocol caps
-at its end density: that step is left out, and the output says so::
+not be on the same boxes), except on the last step of either run if it is at the lower
+density there (a protocol caps its last step at its end density): that step is left
+out, and the output says so::
 
     L=docs/reproduction/live
     python docs/reproduction/minimizer/step_cost.py \\
         --pair M0 $L/fire_100/system-M0 $L/xc100/default_M0_seed1 \\
         --pair K30 $L/fire_100/system-K30 $L/seeds_100/seed-1_system-K30 \\
+        --pair P30 $L/fire_100/system-P30 $L/seeds_100/seed-1_system-P30 \\
         --out docs/reproduction/minimizer/step_cost.csv \\
         --figure docs/reproduction/minimizer/step_cost.png
 
@@ -29,8 +31,6 @@ import argparse
 import csv
 from pathlib import Path
 
-import numpy as np
-
 from openmm_rings.io import atomic_write_csv
 
 
@@ -41,7 +41,7 @@ def read_steps(path):
                 if r["leg"] == "0" and int(r["step"]) >= 1}
 
 
-def step_rows(system, fire, default, monomers):
+def step_rows(system, fire, default):
     """Rows of the steps both runs have, in step order.
 
     Parameters
@@ -49,31 +49,29 @@ def step_rows(system, fire, default, monomers):
     system : str
         Label of the pair.
     fire, default : dict
-        ``{step: observables row}`` (as :func:`read_steps`) of the two runs.
-    monomers : int
-        Monomers in the system (for the energy difference per monomer).
+        ``{step: observables row}`` (as :func:`read_steps`) of the two runs; their ``E``
+        is the energy per monomer (``openmm_rings.protocol.observe``).
 
     Returns
     -------
     rows : list of dict
         One row per step on the same box in both runs.
     capped : list of int
-        Steps left out because they are the last step of one run (capped at its
-        protocol's end density) and lie on another box in the other.
+        Steps left out because they are the last step of one run and at a lower density
+        there than in the other (capped at its protocol's end density).
 
     Raises
     ------
     ValueError
-        If a step other than either run's last differs in density between the runs
-        (relative 1e-9).
+        If a step's density differs between the runs (relative 1e-9), other than a
+        capped last step.
     """
     rows, capped = [], []
-    last = {max(fire), max(default)}
     for step in sorted(set(fire) & set(default)):
         a, b = fire[step], default[step]
         rho_a, rho_b = float(a["rho"]), float(b["rho"])
         if abs(rho_a - rho_b) > 1e-9 * rho_b:
-            if step in last:
+            if (step == max(fire) and rho_a < rho_b) or (step == max(default) and rho_b < rho_a):
                 capped.append(step)
                 continue
             raise ValueError(f"{system}: step {step} is at rho {rho_a} in one run and "
@@ -88,17 +86,11 @@ def step_rows(system, fire, default, monomers):
             "default_solves": int(b["newton_solves"]), "default_wall_s": wall_b,
             "default_converged": b["converged"] == "True", "default_Z": float(b["Z"]),
             "default_P": float(b["P"]),
-            "dE_per_monomer": (float(a["E"]) - float(b["E"])) / monomers,
+            "dE_per_monomer": float(a["E"]) - float(b["E"]),
             "iterations_per_solve": int(a["iterations"]) / max(int(b["newton_solves"]), 1),
             "wall_ratio": wall_a / wall_b if wall_b > 0 else float("nan"),
         })
     return rows, capped
-
-
-def monomers_of(path):
-    """Monomers of a run directory, from its checkpoint's ring sizes."""
-    with np.load(Path(path) / "checkpoint.npz") as checkpoint:
-        return int(np.sum(checkpoint["ring_sizes"]))
 
 
 def draw(rows, path):
@@ -143,8 +135,7 @@ def main(argv=None):
     rows, notes = [], []
     for system, fire, default in args.pair:
         try:
-            mine, capped = step_rows(system, read_steps(fire), read_steps(default),
-                                     monomers_of(fire))
+            mine, capped = step_rows(system, read_steps(fire), read_steps(default))
         except ValueError as error:
             p.error(str(error))
         rows += mine
