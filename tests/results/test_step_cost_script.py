@@ -67,14 +67,18 @@ def test_runs_on_other_boxes_are_refused(tmp_path, capsys):
     assert not (tmp_path / "x.csv").exists()
 
 
+# the default step's run through three boxes, beside a FIRE run whose last step is at
+# another density: lower (capped at its end density) or higher (not the same box)
+THREE_BOXES = [(1, 0, 0.081, 5.0, 1.0, True, 0, 4, 1.0),
+               (2, 0, 0.082, 5.0, 1.0, True, 0, 4, 1.0),
+               (3, 0, 0.083, 5.0, 1.0, True, 0, 4, 1.0)]
+
+
 def test_a_last_step_capped_at_the_end_density_is_left_out(tmp_path, capsys):
     fire = write_run(tmp_path / "fire", [
         (1, 0, 0.081, 5.0, 1.0, True, 10, 0, 1.0),
         (2, 0, 0.0815, 5.0, 1.0, True, 10, 0, 1.0)])     # capped at its end density
-    default = write_run(tmp_path / "default", [
-        (1, 0, 0.081, 5.0, 1.0, True, 0, 4, 1.0),
-        (2, 0, 0.082, 5.0, 1.0, True, 0, 4, 1.0),
-        (3, 0, 0.083, 5.0, 1.0, True, 0, 4, 1.0)])
+    default = write_run(tmp_path / "default", THREE_BOXES)
     out = tmp_path / "cost.csv"
     main = runpy.run_path(str(SCRIPT))["main"]
     main(["--pair", "K30", str(fire), str(default), "--out", str(out)])
@@ -86,10 +90,7 @@ def test_a_last_step_past_the_other_runs_box_is_refused(tmp_path, capsys):
     fire = write_run(tmp_path / "fire", [
         (1, 0, 0.081, 5.0, 1.0, True, 10, 0, 1.0),
         (2, 0, 0.0825, 5.0, 1.0, True, 10, 0, 1.0)])     # denser than the other: no cap
-    default = write_run(tmp_path / "default", [
-        (1, 0, 0.081, 5.0, 1.0, True, 0, 4, 1.0),
-        (2, 0, 0.082, 5.0, 1.0, True, 0, 4, 1.0),
-        (3, 0, 0.083, 5.0, 1.0, True, 0, 4, 1.0)])
+    default = write_run(tmp_path / "default", THREE_BOXES)
     main = runpy.run_path(str(SCRIPT))["main"]
     with pytest.raises(SystemExit) as stop:
         main(["--pair", "P30", str(fire), str(default), "--out", str(tmp_path / "x.csv")])
